@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.18)
+project(pcofm VERSION 0.1.0 LANGUAGES CXX)
+
+# pcofm: global intrinsic reflectional symmetry of triangle meshes via
+# properly-constrained orthonormal functional maps.
+
+option(PCOFM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PCOFM_BUILD_EXAMPLES "Build the pcofm CLI and the API examples" ON)
+option(PCOFM_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(PCOFM_BUILD_PYTHON "Build the Python module (pybind11)" OFF)
+option(PCOFM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PCOFM_BUILD_FUZZERS "Build libFuzzer targets (requires clang)" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(glog REQUIRED)
+find_package(spectra REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(LibLZMA REQUIRED)
+find_package(Threads REQUIRED)
+# CHOLMOD (SuiteSparse) ships no CMake config on Debian 12.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(pcofm_cholmod INTERFACE)
+target_include_directories(pcofm_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(pcofm_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+
+# Warnings for our own targets only.
+add_library(pcofm_warnings INTERFACE)
+target_compile_options(pcofm_warnings INTERFACE -Wall -Wextra)
+
+if(PCOFM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(manifolds)
+add_subdirectory(lib)
+if(PCOFM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PCOFM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,34 @@
+// pcofm/agd.h - Average Geodesic Distance (Zhang et al. 2005 / Kim et al. 2010).
+//
+//   AGD(x) = (1/|S|) sum_{s in S} d_g(x, s),  S = geodesic farthest-point samples
+// AGD is large at the extremities of a shape (finger tips, tail, ears) and
+// smallest near its "centre". The per-source distances are kept: the later
+// stages reuse them (max geodesic distance, distortion checks).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pcofm/geodesics.h"
+
+namespace pcofm {
+
+struct AgdOptions {
+  int num_sources = 150;
+  GeodesicMethod method = GeodesicMethod::kDijkstra;
+  bool normalize = true;  // divide by the maximum, so AGD is in (0, 1]
+};
+
+struct AgdResult {
+  Eigen::VectorXd agd;              // #V
+  std::vector<int> sources;         // the farthest-point samples used
+  Eigen::MatrixXf source_distances; // #V x sources.size(), distance from each sample
+  double max_geodesic_distance = 0; // max over source_distances: the diameter estimate
+};
+
+// V: #V x 3, F: #F x 3.
+AgdResult AverageGeodesicDistance(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                  const AgdOptions& options = {});
+
+}  // namespace pcofm

@@ -1,0 +1,35 @@
+# Sourced by scripts/demo.sh and scripts/test.sh: dependencies and the build.
+# Usage: source scripts/common.sh; pcofm_install_deps; pcofm_build [extra cmake args]
+
+PCOFM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+PCOFM_BUILD_DIR="${PCOFM_BUILD_DIR:-$PCOFM_ROOT/build}"
+PCOFM_JOBS="${PCOFM_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+# Debian 12 packages the build needs. Installed only when missing.
+PCOFM_PACKAGES=(
+  build-essential cmake pkg-config xz-utils
+  libeigen3-dev libspectra-dev libceres-dev libgoogle-glog-dev libgflags-dev
+  libcgal-dev libsuitesparse-dev libnanoflann-dev liblzma-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+pcofm_install_deps() {
+  local missing=()
+  local p
+  for p in "${PCOFM_PACKAGES[@]}" "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "pcofm: installing missing packages: ${missing[*]}" >&2
+    local sudo=""
+    [[ $(id -u) -ne 0 ]] && sudo="sudo"
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq >&2
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      "${missing[@]}" >&2
+  fi
+}
+
+pcofm_build() {
+  cmake -S "$PCOFM_ROOT" -B "$PCOFM_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS"
+}

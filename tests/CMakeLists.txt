@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared helpers (generated test shapes etc.).
+file(GLOB PCOFM_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(pcofm_test_support STATIC ${PCOFM_TEST_SUPPORT})
+target_include_directories(pcofm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcofm_test_support PUBLIC pcofm GTest::gtest pcofm_warnings)
+
+# One executable per *_test.cpp; each test case is a ctest test.
+file(GLOB PCOFM_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
+  ${PROJECT_SOURCE_DIR}/manifolds/tests/*_test.cpp)
+foreach(src ${PCOFM_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pcofm_test_support GTest::gtest_main GTest::gmock pcofm_warnings)
+  target_compile_definitions(${name} PRIVATE
+    PCOFM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PCOFM_CLI="$<TARGET_FILE:pcofm_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
