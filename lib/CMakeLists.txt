@@ -6,7 +6,7 @@ target_include_directories(pcofm PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(pcofm
   PUBLIC pcofm_manifolds Eigen3::Eigen Ceres::ceres
-  PRIVATE pcofm_warnings Spectra::Spectra CGAL::CGAL glog::glog nanoflann::nanoflann
+  PRIVATE pcofm_warnings Spectra::Spectra CGAL::CGAL glog::glog nanoflann::nanoflann nlohmann_json::nlohmann_json
           LibLZMA::LibLZMA pcofm_cholmod Threads::Threads)
 # CGAL is header-only here; keep its assertions out of Release builds.
 target_compile_definitions(pcofm PRIVATE $<$<CONFIG:Release>:CGAL_NDEBUG>)

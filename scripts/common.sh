@@ -9,7 +9,7 @@ PCOFM_JOBS="${PCOFM_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 PCOFM_PACKAGES=(
   build-essential cmake pkg-config xz-utils
   libeigen3-dev libspectra-dev libceres-dev libgoogle-glog-dev libgflags-dev
-  libcgal-dev libsuitesparse-dev libnanoflann-dev liblzma-dev
+  libcgal-dev libsuitesparse-dev libnanoflann-dev liblzma-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -1,0 +1,10 @@
+# Google Benchmark programs: one per *_bench.cpp, built with -DPCOFM_BUILD_BENCHMARKS=ON.
+# They read benchmark meshes from PCOFM_DATA_DIR (default ../shared/data) and are
+# not part of the test suite.
+find_package(benchmark REQUIRED)
+file(GLOB PCOFM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${PCOFM_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pcofm benchmark::benchmark pcofm_warnings)
+endforeach()
