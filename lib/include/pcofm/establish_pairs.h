@@ -1,0 +1,94 @@
+// pcofm/establish_pairs.h - Algorithm 1, step 1.2: P1 <- EstablishPairs(V, HKS, WKS, AGD).
+//
+// Section 4.1.2 of the paper. Every map T: V -> V of the invariant set (all n!
+// permutations; n = |V| <= 9 in practice) is scored by
+//   d_iso(T) = max_{i != s} |d(v_i, v_s) - d(T v_i, T v_s)|                (Eq. 7, 9)
+//   D_iso(T) = mean_{i != s} |d(v_i, v_s) - d(T v_i, T v_s)|               (Eq. 8, 9)
+// with geodesics normalised by the maximum geodesic distance, and by the mean
+// descriptor differences mean_i delta(x(v_i), x(T v_i)) for x = AGD, HKS, WKS,
+// delta(a, b) = ||a - b|| / max(||a||, ||b||). A map is bad if d_iso or D_iso
+// exceeds its threshold, or if all three descriptor differences exceed theirs.
+// The surviving maps are "ambiguous" (the identity, the symmetry, and partial
+// symmetries like swapping only the front legs of a horse, Fig. 5). Their
+// non-fixed points give the symmetric pairs P1, their fixed points the
+// stationary points; a point claimed by two different partners keeps the one
+// of the lowest-distortion map.
+//
+// Thresholds are automatic (Fig. 6): sort the values of all maps, smooth the
+// sorted curve, and take the value at the first maximum of its gradient
+// (AutomaticThreshold). Enumerating only involutions (T o T = id, which every
+// reflection restricted to V is) is an option: it scores 2,620 maps instead of
+// 362,880 for n = 9 and changes the thresholds' statistics, so it is off by
+// default.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pcofm {
+
+struct ThresholdOptions {
+  // Smoothing of the sorted curve: a Gaussian (three box passes) with this
+  // sigma, in samples.
+  double smoothing = 1.0;
+  // Only a gradient peak at least this fraction of the curve's largest
+  // gradient counts as "the first maximum" (noise on the flat part is skipped).
+  double min_peak_fraction = 0.05;
+};
+
+// Sorted-curve threshold of Fig. 6. Returns the value at the first local
+// maximum of the smoothed gradient (values need not be sorted).
+double AutomaticThreshold(std::vector<double> values, const ThresholdOptions& options = {});
+
+struct EstablishPairsOptions {
+  bool involutions_only = false;
+  int max_points = 10;  // more points than this: involutions only (n! explodes)
+  ThresholdOptions threshold;
+};
+
+struct PointMapScore {
+  std::vector<int> image;  // image[i] = index (into V) of T(v_i)
+  double max_distortion = 0;   // d_iso
+  double mean_distortion = 0;  // D_iso
+  double agd_difference = 0;
+  double hks_difference = 0;
+  double wks_difference = 0;
+  bool is_identity() const;
+  bool is_involution() const;
+};
+
+struct PairThresholds {
+  double max_distortion = 0, mean_distortion = 0;
+  double agd = 0, hks = 0, wks = 0;
+};
+
+struct SymmetricPairs {
+  std::vector<std::pair<int, int>> pairs;  // P1 as vertex ids (a, b), a != b, each unordered pair once
+  std::vector<int> stationary;             // vertex ids with T(v) = v
+  std::vector<int> involution;             // over V (indices into V): the union as one map
+  std::vector<PointMapScore> ambiguous;    // the surviving maps, best (lowest D_iso) first
+  std::vector<PointMapScore> best_involutions;  // lowest-D_iso non-identity involutions (for
+                                                // hypotheses), best first
+  PairThresholds thresholds;
+  long long maps_scored = 0;
+};
+
+// points: the invariant set (vertex ids, n); geodesic: n x n distances between
+// them divided by the maximum geodesic distance; agd: n; hks: n x s; wks: n x e
+// (rows are the descriptors at the points).
+SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::MatrixXd& geodesic,
+                              const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
+                              const Eigen::MatrixXd& wks,
+                              const EstablishPairsOptions& options = {});
+
+// Scores one map over V (image[i] = index of T(v_i)), as above.
+PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd& geodesic,
+                            const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
+                            const Eigen::MatrixXd& wks);
+
+// delta(a, b) = ||a - b|| / max(||a||, ||b||), 0 if both are zero.
+double DescriptorDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
+}  // namespace pcofm

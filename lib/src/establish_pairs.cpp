@@ -1,0 +1,262 @@
+#include "pcofm/establish_pairs.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <numeric>
+
+#include "pcofm/error.h"
+
+namespace pcofm {
+namespace {
+
+// One pass of a centred box filter of half-width r (clamped at the ends).
+std::vector<double> BoxFilter(const std::vector<double>& x, int r) {
+  const int n = static_cast<int>(x.size());
+  std::vector<double> prefix(n + 1, 0.0), out(n);
+  for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+  for (int i = 0; i < n; ++i) {
+    const int a = std::max(0, i - r), b = std::min(n - 1, i + r);
+    out[i] = (prefix[b + 1] - prefix[a]) / (b - a + 1);
+  }
+  return out;
+}
+
+// Enumerates maps over n points: all permutations, or involutions only.
+void ForEachMap(int n, bool involutions_only, const std::function<void(const std::vector<int>&)>& f) {
+  std::vector<int> image(n);
+  if (!involutions_only) {
+    std::iota(image.begin(), image.end(), 0);
+    do {
+      f(image);
+    } while (std::next_permutation(image.begin(), image.end()));
+    return;
+  }
+  std::vector<bool> used(n, false);
+  std::function<void(int)> rec = [&](int i) {
+    while (i < n && used[i]) ++i;
+    if (i == n) {
+      f(image);
+      return;
+    }
+    used[i] = true;
+    image[i] = i;  // fixed point
+    rec(i + 1);
+    for (int j = i + 1; j < n; ++j) {
+      if (used[j]) continue;
+      used[j] = true;
+      image[i] = j;
+      image[j] = i;
+      rec(i + 1);
+      used[j] = false;
+    }
+    used[i] = false;
+  };
+  rec(0);
+}
+
+}  // namespace
+
+double DescriptorDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const double s = std::max(a.norm(), b.norm());
+  return s > 0 ? (a - b).norm() / s : 0.0;
+}
+
+bool PointMapScore::is_identity() const {
+  for (size_t i = 0; i < image.size(); ++i)
+    if (image[i] != static_cast<int>(i)) return false;
+  return true;
+}
+
+bool PointMapScore::is_involution() const {
+  for (size_t i = 0; i < image.size(); ++i)
+    if (image[image[i]] != static_cast<int>(i)) return false;
+  return true;
+}
+
+double AutomaticThreshold(std::vector<double> values, const ThresholdOptions& options) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const int n = static_cast<int>(values.size());
+  if (n < 3) return values.front();
+  // Gaussian of sigma s ~ three box passes of half-width r, s^2 = 3 * r(r+1)/3.
+  const int r = std::max(0, static_cast<int>(std::lround(options.smoothing)));
+  std::vector<double> y = values;
+  if (r > 0)
+    for (int pass = 0; pass < 3; ++pass) y = BoxFilter(y, r);
+  std::vector<double> g(n - 1);
+  for (int i = 0; i + 1 < n; ++i) g[i] = y[i + 1] - y[i];
+  const double gmax = *std::max_element(g.begin(), g.end());
+  if (!(gmax > 0)) return values.back();  // flat: every map is alike
+  for (int i = 0; i + 1 < n - 1; ++i) {
+    const bool rising = i == 0 || g[i] >= g[i - 1];
+    if (rising && g[i] > g[i + 1] && g[i] >= options.min_peak_fraction * gmax) return values[i];
+  }
+  const int imax = static_cast<int>(std::max_element(g.begin(), g.end()) - g.begin());
+  return values[imax];
+}
+
+PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd& geodesic,
+                            const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
+                            const Eigen::MatrixXd& wks) {
+  const int n = static_cast<int>(image.size());
+  PointMapScore s;
+  s.image = image;
+  double sum = 0;
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double d = std::abs(geodesic(i, j) - geodesic(image[i], image[j]));
+      s.max_distortion = std::max(s.max_distortion, d);
+      sum += d;
+      ++count;
+    }
+    const double a = std::max(std::abs(agd(i)), std::abs(agd(image[i])));
+    s.agd_difference += a > 0 ? std::abs(agd(i) - agd(image[i])) / a : 0.0;
+    s.hks_difference += DescriptorDifference(hks.row(i).transpose(), hks.row(image[i]).transpose());
+    s.wks_difference += DescriptorDifference(wks.row(i).transpose(), wks.row(image[i]).transpose());
+  }
+  s.mean_distortion = count ? sum / count : 0.0;
+  if (n > 0) {
+    s.agd_difference /= n;
+    s.hks_difference /= n;
+    s.wks_difference /= n;
+  }
+  return s;
+}
+
+SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::MatrixXd& geodesic,
+                              const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
+                              const Eigen::MatrixXd& wks, const EstablishPairsOptions& options) {
+  const int n = static_cast<int>(points.size());
+  if (geodesic.rows() != n || geodesic.cols() != n)
+    throw Error("geodesic", "must be n x n for n invariant points");
+  if (agd.size() != n || hks.rows() != n || wks.rows() != n)
+    throw Error("descriptors", "must have one row per invariant point");
+  SymmetricPairs out;
+  out.involution.resize(n);
+  std::iota(out.involution.begin(), out.involution.end(), 0);
+  if (n < 2) {
+    out.stationary = points;
+    return out;
+  }
+
+  // Pairwise descriptor differences, so that scoring a map is table look-ups.
+  Eigen::MatrixXd dagd(n, n), dhks(n, n), dwks(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double a = std::max(std::abs(agd(i)), std::abs(agd(j)));
+      dagd(i, j) = a > 0 ? std::abs(agd(i) - agd(j)) / a : 0.0;
+      dhks(i, j) = DescriptorDifference(hks.row(i).transpose(), hks.row(j).transpose());
+      dwks(i, j) = DescriptorDifference(wks.row(i).transpose(), wks.row(j).transpose());
+    }
+
+  struct Row {
+    std::array<signed char, 16> image;
+    double dmax, dmean, agd, hks, wks;
+  };
+  std::vector<Row> rows;
+  const bool invol = options.involutions_only || n > options.max_points;
+  if (n > 16) throw Error("invariant set", "more than 16 points");
+  const int pairs_count = n * (n - 1) / 2;
+  ForEachMap(n, invol, [&](const std::vector<int>& image) {
+    Row r{};
+    for (int i = 0; i < n; ++i) r.image[i] = static_cast<signed char>(image[i]);
+    double mx = 0, sum = 0;
+    for (int i = 0; i < n; ++i) {
+      const int ti = image[i];
+      for (int j = i + 1; j < n; ++j) {
+        const double d = std::abs(geodesic(i, j) - geodesic(ti, image[j]));
+        mx = std::max(mx, d);
+        sum += d;
+      }
+      r.agd += dagd(i, ti);
+      r.hks += dhks(i, ti);
+      r.wks += dwks(i, ti);
+    }
+    r.dmax = mx;
+    r.dmean = sum / pairs_count;
+    r.agd /= n;
+    r.hks /= n;
+    r.wks /= n;
+    rows.push_back(r);
+  });
+  out.maps_scored = static_cast<long long>(rows.size());
+
+  auto column = [&](double Row::*field) {
+    std::vector<double> v;
+    v.reserve(rows.size());
+    for (const auto& r : rows) v.push_back(r.*field);
+    return AutomaticThreshold(std::move(v), options.threshold);
+  };
+  PairThresholds& t = out.thresholds;
+  t.max_distortion = column(&Row::dmax);
+  t.mean_distortion = column(&Row::dmean);
+  t.agd = column(&Row::agd);
+  t.hks = column(&Row::hks);
+  t.wks = column(&Row::wks);
+
+  auto to_score = [&](const Row& r) {
+    PointMapScore s;
+    s.image.assign(r.image.begin(), r.image.begin() + n);
+    s.max_distortion = r.dmax;
+    s.mean_distortion = r.dmean;
+    s.agd_difference = r.agd;
+    s.hks_difference = r.hks;
+    s.wks_difference = r.wks;
+    return s;
+  };
+  for (const auto& r : rows) {
+    const bool bad = r.dmax > t.max_distortion || r.dmean > t.mean_distortion ||
+                     (r.agd > t.agd && r.hks > t.hks && r.wks > t.wks);
+    if (!bad) out.ambiguous.push_back(to_score(r));
+  }
+  auto by_distortion = [](const PointMapScore& a, const PointMapScore& b) {
+    if (a.mean_distortion != b.mean_distortion) return a.mean_distortion < b.mean_distortion;
+    return a.image < b.image;
+  };
+  std::sort(out.ambiguous.begin(), out.ambiguous.end(), by_distortion);
+
+  // Hypotheses for later verification: the best non-identity involutions.
+  {
+    std::vector<PointMapScore> inv;
+    for (const auto& r : rows) {
+      PointMapScore s = to_score(r);
+      if (!s.is_identity() && s.is_involution()) inv.push_back(std::move(s));
+    }
+    std::sort(inv.begin(), inv.end(), by_distortion);
+    if (inv.size() > 8) inv.resize(8);
+    out.best_involutions = std::move(inv);
+  }
+
+  // Union of the ambiguous maps' pairs, best map first; conflicts keep the first claim.
+  std::vector<int>& inv = out.involution;
+  std::vector<bool> claimed(n, false);
+  for (const auto& m : out.ambiguous) {
+    for (int i = 0; i < n; ++i) {
+      const int j = m.image[i];
+      if (j == i || claimed[i] || claimed[j]) continue;
+      // Only mutual pairs are reflection pairs.
+      if (m.image[j] != i) continue;
+      claimed[i] = claimed[j] = true;
+      inv[i] = j;
+      inv[j] = i;
+      out.pairs.emplace_back(points[std::min(i, j)], points[std::max(i, j)]);
+    }
+  }
+  // A point with no partner is stationary if it is equidistant from the two
+  // points of every pair (an isometry fixing it must preserve those distances).
+  for (int i = 0; i < n; ++i) {
+    if (claimed[i]) continue;
+    bool ok = true;
+    for (int a = 0; a < n && ok; ++a) {
+      if (inv[a] <= a) continue;
+      if (std::abs(geodesic(i, a) - geodesic(i, inv[a])) > t.max_distortion) ok = false;
+    }
+    if (ok) out.stationary.push_back(points[i]);
+  }
+  return out;
+}
+
+}  // namespace pcofm

@@ -1,0 +1,38 @@
+// Internal: the edge graph of a triangle mesh, for cheap local geodesic queries
+// (bounded Dijkstra). Edge lengths are Euclidean; path lengths along edges
+// overestimate geodesic distances by a few percent, which is fine for growing
+// balls and disks whose radius is a fraction of the shape's diameter.
+#pragma once
+
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pcofm::internal {
+
+class BallSearch {
+ public:
+  BallSearch(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
+  int num_vertices() const { return static_cast<int>(offsets_.size()) - 1; }
+
+  // Vertices with path distance < radius from any of `sources`, with their
+  // distances, in order of increasing distance. Reuses internal scratch space,
+  // so a graph must not be queried from two threads at once.
+  const std::vector<std::pair<int, double>>& Ball(const std::vector<int>& sources,
+                                                  double radius) const;
+  const std::vector<std::pair<int, double>>& Ball(int source, double radius) const {
+    return Ball(std::vector<int>{source}, radius);
+  }
+
+ private:
+  std::vector<int> offsets_;
+  std::vector<int> neighbors_;
+  std::vector<double> lengths_;
+  mutable std::vector<double> dist_;
+  mutable std::vector<std::pair<int, double>> ball_;
+};
+
+}  // namespace pcofm::internal
