@@ -1,0 +1,45 @@
+// pcofm/options.h - every DetectOptions field by name, for files and the CLI.
+//
+// Each option has a dotted name that mirrors the struct ("voting.asym_factor",
+// "basis.k", "lambda"), a type, its default and one line of documentation.
+//   SetDetectOption(&o, "voting.asym_factor", "0.05")   one option from text
+//   LoadDetectOptions("opts.json", &o)                  a file of options
+//   DetectOptionsToJson(o)                              all options as JSON
+// Options files are JSON, either nested ({"voting": {"asym_factor": 0.05}}) or
+// flat ({"voting.asym_factor": 0.05}), or the YAML subset "name: value" per
+// line, nested by two-space indentation, '#' comments. Unknown names and values
+// that do not parse are errors naming the option.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pcofm/pipeline.h"
+
+namespace pcofm {
+
+struct OptionInfo {
+  std::string name;         // dotted
+  std::string type;         // "int", "double", "bool", or "a|b|c" for a choice
+  std::string default_value;
+  std::string description;
+};
+
+// All options in a stable order, with the defaults of DetectOptions{}.
+std::vector<OptionInfo> ListDetectOptions();
+
+// \throw pcofm::Error(name, problem) for an unknown name or an unparsable value.
+void SetDetectOption(DetectOptions* options, const std::string& name, const std::string& value);
+std::string GetDetectOption(const DetectOptions& options, const std::string& name);
+
+// \throw pcofm::Error(path, problem) for unreadable files and syntax errors,
+//        pcofm::Error(name, problem) for unknown names and bad values.
+void LoadDetectOptions(const std::string& path, DetectOptions* options);
+// The same from text; `name` is used in error messages, `yaml` picks the syntax.
+void ParseDetectOptions(const std::string& text, const std::string& name, bool yaml,
+                        DetectOptions* options);
+
+// {"basis": {"k": 100, ...}, ...}: nested JSON of every option (values typed).
+std::string DetectOptionsToJson(const DetectOptions& options, int indent = 2);
+
+}  // namespace pcofm

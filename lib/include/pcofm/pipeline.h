@@ -1,0 +1,128 @@
+// pcofm/pipeline.h - Algorithm 1 end to end: DetectSymmetry(mesh, options).
+//
+// Input: a triangle mesh of a nearly self-isometric shape. Output: its global
+// intrinsic reflectional symmetry as a vertex map T (T[v] = the mirror vertex
+// of v, in the input numbering), the functional maps C1 and C2 it came from,
+// the intermediate point sets, the thresholds chosen, per-stage seconds and a
+// confidence figure.
+//
+// The stages (each a public function in its own header):
+//   prepare       CleanMesh (largest component), scale to unit area
+//   basis         ComputeEigenbasis, k = 100                         (eigenbasis.h)
+//   descriptors   HKS, WKS; AGD from 150 sources; SDF                (descriptors.h, agd.h, sdf.h)
+//   1.1 ExtractInvariantSet                                           (invariant_set.h)
+//   1.2 EstablishPairs -> P1, stationary points                      (establish_pairs.h)
+//   1.3 BuildConstraints: disks by the SDF rule, strips, HKS/WKS     (constraints.h)
+//   1.4 OptimizeMap -> C1                                             (solvers.h)
+//   1.5 SelectElectors -> P_V                                         (electors.h)
+//   2.1 ElectorsVoting -> P2                                          (electors.h)
+//   2.2 BuildConstraints(P2); 2.3 OptimizeMap -> C2
+//   refine        optional ZoomOut of C2                              (solvers.h)
+//   3.1 ConvertMap: C2 -> T, parts searched in their partner part     (convert_map.h)
+//   verify        involution rate and geodesic distortion of T -> confidence
+//
+// Beyond the paper (each switchable, see DetectOptions):
+//   - hypotheses: EstablishPairs' union of ambiguous maps may be wrong (a hand
+//     paired with a foot). The best few candidate involutions of the invariant set
+//     are each solved for C1 and scored by the geodesic distortion of the map they
+//     induce on the AGD sources (cheap); the best one continues.
+//   - fallback: when the invariant set yields no symmetric pair (a vase) or too
+//     few reliable parts, C is started from the sign pattern of the first
+//     eigenfunctions that induces the least distorted non-trivial involution, and
+//     refined by ZoomOut. The report says which path ran.
+//   - ZoomOut refinement of C2.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pcofm/agd.h"
+#include "pcofm/constraints.h"
+#include "pcofm/descriptors.h"
+#include "pcofm/eigenbasis.h"
+#include "pcofm/electors.h"
+#include "pcofm/establish_pairs.h"
+#include "pcofm/invariant_set.h"
+#include "pcofm/mesh.h"
+#include "pcofm/mesh_validation.h"
+#include "pcofm/sdf.h"
+#include "pcofm/solvers.h"
+
+namespace pcofm {
+
+struct DetectOptions {
+  CleanOptions clean;
+  EigenbasisOptions basis;  // k = 100
+  HksOptions hks;           // 10 scales
+  WksOptions wks;           // 100 energies
+  AgdOptions agd;           // 150 sources
+  SdfOptions sdf;
+  InvariantSetOptions invariant_set;  // 9 samples, radius 0.2
+  EstablishPairsOptions pairs;
+  SdfThresholdOptions sdf_threshold;  // 4 clusters
+  RegionGrowingOptions regions;
+  int num_strips = 4;
+  double voted_disk_radius = 0.03;  // x max geodesic distance
+  int voted_disk_strips = 1;
+  ElectorOptions electors;
+  CandidateOptions candidates;
+  VotingOptions voting;             // 0.07, 1/2, 0.15
+  bool use_voting = true;
+
+  // Eq. 6: weights of the terms.
+  double lambda = 0.1;              // commutativity weight (the paper: 0.1)
+  double descriptor_weight = 1.0;
+  double region_weight = 1.0;
+  double voted_region_weight = 1.0;
+  SolverOptions solver;             // ceres-lbfgs by default
+
+  int num_hypotheses = 4;           // 1 = the paper's single union of ambiguous maps
+  bool use_fallback = true;
+  int min_pairs = 1;                // fewer pairs than this: fallback path
+  bool refine_zoomout = true;
+  int zoomout_start_k = 30;         // ZoomOut of C2 from this size up to basis.k
+  int zoomout_step = 5;
+  bool restrict_to_parts = true;    // ConvertMap searches parts in their partner part
+  int num_threads = 2;              // stages run concurrently where independent
+  // Called at the end of every stage with its name and seconds.
+  std::function<void(const std::string& stage, double seconds)> progress;
+};
+
+struct StageTime {
+  std::string name;
+  double seconds = 0;
+};
+
+struct SymmetryResult {
+  std::vector<int> vertex_map;        // #V (input numbering): T[v]
+  Eigen::MatrixXd C1, C2;             // k x k (C2 after refinement if enabled)
+  InvariantSet invariant_set;         // vertex ids in the input numbering
+  SymmetricPairs pairs;               // P1 (input numbering)
+  std::vector<ElectorGroup> electors; // P_V (input numbering)
+  std::vector<VotedPair> voted_pairs; // P2 (input numbering)
+  std::vector<RegionPair> regions;    // reliable parts (cleaned-mesh numbering)
+  double eps_sdf = 0;
+  double max_geodesic_distance = 0;   // input units
+  std::string path;                   // "pairs" or "fallback"
+  int hypothesis = 0;                 // which hypothesis won (0 = the paper's union)
+  std::vector<double> hypothesis_scores;
+  double objective = 0;               // Eq. 6 at C2 (before refinement)
+  double orthogonality_error = 0;
+  double involution_rate = 0;         // fraction of v with d(T(T(v)), v) < 0.02 D
+  double distortion = 0;              // mean |d(s, T t) - d(T s, t)| / D over AGD sources
+  double confidence = 0;              // in [0, 1]; below 0.5: do not trust the map
+  bool reliable = false;
+  std::vector<std::string> repairs;   // what CleanMesh did
+  std::vector<StageTime> timings;
+  int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
+};
+
+// \throw pcofm::Error("mesh", problem) if the mesh cannot be cleaned into a usable
+// surface, pcofm::Error(option, problem) for bad options.
+SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& options = {});
+
+}  // namespace pcofm

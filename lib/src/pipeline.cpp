@@ -1,0 +1,451 @@
+#include "pcofm/pipeline.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <numeric>
+#include <thread>
+
+#include "pcofm/convert_map.h"
+#include "pcofm/error.h"
+#include "pcofm/functional_map.h"
+#include "pcofm/geodesics.h"
+#include "pcofm/laplacian.h"
+#include "pcofm/pointwise_map.h"
+
+namespace pcofm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Records stage times and reports them as they end.
+class StageClock {
+ public:
+  StageClock(std::vector<StageTime>* out, const std::function<void(const std::string&, double)>* cb)
+      : out_(out), cb_(cb) {}
+  void Start() { start_ = Clock::now(); }
+  void End(const std::string& name) { Add(name, Seconds(start_)); }
+  void Add(const std::string& name, double seconds) {
+    out_->push_back({name, seconds});
+    if (*cb_) (*cb_)(name, seconds);
+    start_ = Clock::now();
+  }
+
+ private:
+  std::vector<StageTime>* out_;
+  const std::function<void(const std::string&, double)>* cb_;
+  Clock::time_point start_ = Clock::now();
+};
+
+// Everything the stages share, on the cleaned, unit-area mesh.
+struct Context {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Eigenbasis basis;
+  Eigen::MatrixXd hks, wks;
+  AgdResult agd;
+  Eigen::VectorXd sdf;
+  double D = 1;  // max geodesic distance (unit-area units)
+};
+
+// One symmetry hypothesis over the invariant set and what it leads to.
+struct Hypothesis {
+  std::vector<std::pair<int, int>> pairs;  // vertex ids (cleaned numbering)
+  std::vector<int> stationary;
+  std::vector<RegionPair> regions;
+  ConstraintColumns region_columns;
+  Eigen::MatrixXd C1;
+  double score = std::numeric_limits<double>::infinity();
+};
+
+// T on the AGD sources only, by brute-force nearest neighbours (|S| queries).
+std::vector<int> MapSources(const Eigen::MatrixXd& C, const Eigen::MatrixXd& phi,
+                            const std::vector<int>& sources) {
+  const int k = static_cast<int>(C.rows());
+  Eigen::MatrixXd q(static_cast<Eigen::Index>(sources.size()), k);
+  for (size_t i = 0; i < sources.size(); ++i)
+    q.row(static_cast<Eigen::Index>(i)) = phi.row(sources[i]).leftCols(k) * C.transpose();
+  return NearestRows(phi.leftCols(k), q);
+}
+
+// Mean over source pairs (s, t) of |d(s, T t) - d(T s, t)| / D: zero for any
+// isometric involution, large for a map that mixes a symmetry on one part with
+// the identity on another. image[i] = T(sources[i]).
+double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D) {
+  const int m = static_cast<int>(agd.sources.size());
+  double sum = 0;
+  long long count = 0;
+  for (int s = 0; s < m; ++s)
+    for (int t = s + 1; t < m; ++t) {
+      const double a = agd.source_distances(image[t], s);
+      const double b = agd.source_distances(image[s], t);
+      if (!std::isfinite(a) || !std::isfinite(b)) continue;
+      sum += std::abs(a - b);
+      ++count;
+    }
+  return count ? sum / count / D : 1.0;
+}
+
+// Mean d(s, T s) / D over the sources: how far the map moves points.
+double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, double D) {
+  double sum = 0;
+  int count = 0;
+  for (size_t s = 0; s < agd.sources.size(); ++s) {
+    const double d = agd.source_distances(image[s], static_cast<Eigen::Index>(s));
+    if (std::isfinite(d)) {
+      sum += d;
+      ++count;
+    }
+  }
+  return count ? sum / count / D : 0.0;
+}
+
+FunctionalMapProblem MakeProblem(const Context& ctx, const DetectOptions& o,
+                                 const ConstraintColumns& descriptors,
+                                 const ConstraintColumns& regions) {
+  FunctionalMapProblem problem(ctx.basis.k());
+  problem.AddDescriptorTerm("descriptors", descriptors.A, descriptors.B, o.descriptor_weight);
+  if (regions.size() > 0) problem.AddRegionTerm("regions", regions.A, regions.B, o.region_weight);
+  // The commutativity term scaled so that lambda is relative to the descriptor
+  // columns' unit norms: eigenvalues divided by the largest one.
+  problem.AddLaplacianCommutativity("laplacian", ctx.basis.eigenvalues / ctx.basis.eigenvalues.maxCoeff(),
+                                    o.lambda);
+  return problem;
+}
+
+// Pairs and stationary points of an involution over the invariant set.
+void InvolutionPairs(const std::vector<int>& points, const std::vector<int>& inv,
+                     const Eigen::MatrixXd& geodesic, double tolerance,
+                     std::vector<std::pair<int, int>>* pairs, std::vector<int>* stationary) {
+  const int n = static_cast<int>(points.size());
+  for (int i = 0; i < n; ++i)
+    if (inv[i] > i) pairs->emplace_back(points[i], points[inv[i]]);
+  for (int i = 0; i < n; ++i) {
+    if (inv[i] != i) continue;
+    bool ok = true;
+    for (int a = 0; a < n && ok; ++a)
+      if (inv[a] > a && std::abs(geodesic(i, a) - geodesic(i, inv[a])) > tolerance) ok = false;
+    if (ok) stationary->push_back(points[i]);
+  }
+}
+
+double InvolutionRate(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& T,
+                      double tolerance) {
+  // Euclidean distance bounds the geodesic one from below: a point with
+  // |T(T(v)) - v| >= tol is certainly not an involution point; those within are
+  // counted as such (tolerance is small, so the two agree almost everywhere).
+  (void)F;
+  int good = 0;
+  for (size_t v = 0; v < T.size(); ++v)
+    if ((V.row(T[T[v]]) - V.row(static_cast<Eigen::Index>(v))).norm() < tolerance) ++good;
+  return T.empty() ? 0.0 : static_cast<double>(good) / static_cast<double>(T.size());
+}
+
+// The fallback start: the sign pattern s of the first m non-constant
+// eigenfunctions (C0 = diag(1, s)) whose induced map, refined by a small ZoomOut
+// on the AGD sources, is the least distorted non-trivial involution.
+Eigen::MatrixXd SignPatternStart(const Context& ctx, int m, int k_end, double* best_score) {
+  const std::vector<int>& S = ctx.agd.sources;
+  const int ns = static_cast<int>(S.size());
+  const int kmax = std::min({k_end, ctx.basis.k(), ns});
+  Eigen::MatrixXd phiS(ns, kmax);
+  for (int i = 0; i < ns; ++i) phiS.row(i) = ctx.basis.eigenvectors.row(S[i]).leftCols(kmax);
+  m = std::min(m, kmax - 1);
+  Eigen::MatrixXd best;
+  *best_score = std::numeric_limits<double>::infinity();
+  for (int pattern = 1; pattern < (1 << m); ++pattern) {
+    Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m + 1, m + 1);
+    for (int j = 0; j < m; ++j)
+      if (pattern & (1 << j)) C(j + 1, j + 1) = -1;
+    std::vector<int> image;
+    for (int k = m + 1; k <= kmax; ++k) {
+      const Eigen::MatrixXd q = phiS.leftCols(C.rows()) * C.transpose();
+      image = NearestRows(phiS.leftCols(C.rows()), q);  // indices into S
+      if (k == kmax) break;
+      // C = argmin ||Phi_S[:, :k] C^T - Phi_S[T(S), :k]||: least squares, then orthogonal.
+      Eigen::MatrixXd target(ns, k);
+      for (int i = 0; i < ns; ++i) target.row(i) = phiS.row(image[i]).leftCols(k);
+      const Eigen::MatrixXd Ct = phiS.leftCols(k).colPivHouseholderQr().solve(target);
+      C = ProjectToOrthogonal(Ct.transpose());
+    }
+    std::vector<int> verts(ns);
+    for (int i = 0; i < ns; ++i) verts[i] = S[image[i]];
+    if (SourceDisplacement(ctx.agd, verts, ctx.D) < 0.05) continue;  // ~ the identity
+    const double score = SourceDistortion(ctx.agd, verts, ctx.D);
+    if (score < *best_score) {
+      *best_score = score;
+      best = C;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
+  SymmetryResult result;
+  StageClock clock(&result.timings, &o.progress);
+  const auto t_total = Clock::now();
+
+  // --- prepare: clean, unit area.
+  clock.Start();
+  CleanedMesh cleaned = CleanMesh(mesh, "mesh", o.clean);
+  result.repairs = cleaned.repairs;
+  Context ctx;
+  ctx.F = cleaned.mesh.F;
+  const Eigen::RowVector3d centroid = cleaned.mesh.V.colwise().mean();
+  const double area = SurfaceArea(cleaned.mesh.V, ctx.F);
+  if (!(area > 0)) throw Error("mesh", "has zero surface area");
+  const double scale = 1.0 / std::sqrt(area);
+  ctx.V = (cleaned.mesh.V.rowwise() - centroid) * scale;
+  const int n = static_cast<int>(ctx.V.rows());
+  result.num_vertices = n;
+  result.num_faces = static_cast<int>(ctx.F.rows());
+  if (o.basis.k + 1 >= n) throw Error("k", "must be smaller than the number of vertices");
+  clock.End("prepare");
+
+  // --- basis + HKS/WKS on this thread; AGD, SDF and the heat solver beside it.
+  std::unique_ptr<HeatGeodesics> heat;
+  double t_agd = 0, t_sdf = 0, t_heat = 0;
+  std::exception_ptr side_error;
+  auto side = [&] {
+    try {
+      auto t = Clock::now();
+      ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd);
+      t_agd = Seconds(t);
+      t = Clock::now();
+      heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
+      t_heat = Seconds(t);
+      t = Clock::now();
+      ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf);
+      t_sdf = Seconds(t);
+    } catch (...) {
+      side_error = std::current_exception();
+    }
+  };
+  std::thread worker;
+  if (o.num_threads > 1) worker = std::thread(side);
+  auto t = Clock::now();
+  ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
+  const double t_basis = Seconds(t);
+  t = Clock::now();
+  ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
+  ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
+  const double t_desc = Seconds(t);
+  if (worker.joinable())
+    worker.join();
+  else
+    side();
+  if (side_error) std::rethrow_exception(side_error);
+  clock.Add("basis", t_basis);
+  clock.Add("hks_wks", t_desc);
+  clock.Add("agd", t_agd);
+  clock.Add("heat_factorization", t_heat);
+  clock.Add("sdf", t_sdf);
+  ctx.D = ctx.agd.max_geodesic_distance;
+  result.max_geodesic_distance = ctx.D / scale;
+  const int k = ctx.basis.k();
+  const ConstraintColumns descriptors = [&] {
+    ConstraintColumns c = DescriptorConstraints(ctx.basis, ctx.hks);
+    c.Append(DescriptorConstraints(ctx.basis, ctx.wks));
+    return c;
+  }();
+  SolverOptions solver = o.solver;
+  solver.basis = &ctx.basis;
+
+  // --- 1.1 ExtractInvariantSet.
+  clock.Start();
+  InvariantSet vset = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, ctx.D, o.invariant_set);
+  clock.End("extract_invariant_set");
+
+  // --- 1.2 EstablishPairs.
+  const std::vector<int>& pts = vset.points;
+  const int np = static_cast<int>(pts.size());
+  const Eigen::MatrixXd dpts = heat->DistanceMatrix(pts);  // #V x np
+  Eigen::MatrixXd G(np, np);
+  for (int i = 0; i < np; ++i)
+    for (int j = 0; j < np; ++j) G(i, j) = 0.5 * (dpts(pts[j], i) + dpts(pts[i], j)) / ctx.D;
+  Eigen::VectorXd agd_p(np);
+  Eigen::MatrixXd hks_p(np, ctx.hks.cols()), wks_p(np, ctx.wks.cols());
+  for (int i = 0; i < np; ++i) {
+    agd_p(i) = ctx.agd.agd(pts[i]);
+    hks_p.row(i) = ctx.hks.row(pts[i]);
+    wks_p.row(i) = ctx.wks.row(pts[i]);
+  }
+  SymmetricPairs P1 = EstablishPairs(pts, G, agd_p, hks_p, wks_p, o.pairs);
+  clock.End("establish_pairs");
+
+  // --- hypotheses: the paper's union first, then the best other involutions.
+  std::vector<std::vector<int>> involutions;
+  if (!P1.pairs.empty()) involutions.push_back(P1.involution);
+  for (const auto& s : P1.best_involutions) {
+    if (static_cast<int>(involutions.size()) >= std::max(1, o.num_hypotheses)) break;
+    if (std::find(involutions.begin(), involutions.end(), s.image) == involutions.end())
+      involutions.push_back(s.image);
+  }
+  if (o.num_hypotheses <= 1 && involutions.size() > 1) involutions.resize(1);
+
+  // --- 1.3 BuildConstraints and 1.4 OptimizeMap per hypothesis.
+  result.eps_sdf = SdfThreshold(ctx.sdf, o.sdf_threshold);
+  auto column_of = [&](int v) {
+    const int i = static_cast<int>(std::find(pts.begin(), pts.end(), v) - pts.begin());
+    return Eigen::VectorXd(dpts.col(i));
+  };
+  std::vector<Hypothesis> hyps;
+  for (const auto& inv : involutions) {
+    Hypothesis h;
+    InvolutionPairs(pts, inv, G, P1.thresholds.max_distortion, &h.pairs, &h.stationary);
+    if (static_cast<int>(h.pairs.size()) < o.min_pairs) continue;
+    for (const auto& [a, b] : h.pairs)
+      h.regions.push_back(GrowRegionPair(a, b, column_of(a), column_of(b), ctx.sdf, result.eps_sdf,
+                                         ctx.D, o.regions));
+    for (int v : h.stationary) {
+      const Eigen::VectorXd d = column_of(v);
+      h.regions.push_back(GrowRegionPair(v, v, d, d, ctx.sdf, result.eps_sdf, ctx.D, o.regions));
+    }
+    h.region_columns = RegionalConstraints(ctx.basis, h.regions, o.num_strips);
+    hyps.push_back(std::move(h));
+  }
+  clock.End("build_constraints");
+
+  const std::vector<int>& S = ctx.agd.sources;
+  for (auto& h : hyps) {
+    const FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns);
+    h.C1 = OptimizeMap(problem, solver).C;
+    if (hyps.size() > 1)
+      h.score = SourceDistortion(ctx.agd, MapSources(h.C1, ctx.basis.eigenvectors, S), ctx.D);
+    else
+      h.score = 0;
+    result.hypothesis_scores.push_back(h.score);
+  }
+  clock.End("optimize_c1");
+
+  Eigen::MatrixXd C2;
+  std::vector<RegionPair> reliable;
+  if (!hyps.empty()) {
+    result.path = "pairs";
+    const auto best = std::min_element(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) {
+      return a.score < b.score;
+    });
+    result.hypothesis = static_cast<int>(best - hyps.begin());
+    Hypothesis& h = *best;
+    reliable = h.regions;
+    result.C1 = h.C1;
+    P1.pairs = h.pairs;
+    P1.stationary = h.stationary;
+
+    // --- 1.5 SelectElectors, 2.1 ElectorsVoting, 2.2-2.3 C2.
+    ConstraintColumns voted_columns;
+    if (o.use_voting) {
+      result.electors = SelectElectors(h.C1, ctx.basis, h.regions, o.electors);
+      clock.End("select_electors");
+      std::vector<bool> excluded(n, false);
+      for (const auto& r : h.regions) {
+        for (int v : r.source.vertices) excluded[v] = true;
+        for (int v : r.target.vertices) excluded[v] = true;
+      }
+      const std::vector<int> cand =
+          VotingCandidates(ctx.V, ctx.F, ctx.wks, excluded, ctx.D, o.candidates);
+      const Eigen::MatrixXd dc = heat->DistanceMatrix(cand);
+      std::vector<Eigen::VectorXd> fields(cand.size());
+      for (size_t i = 0; i < cand.size(); ++i) fields[i] = dc.col(static_cast<Eigen::Index>(i));
+      result.voted_pairs = ElectorsVoting(
+          cand, [&](int i) -> const Eigen::VectorXd& { return fields[i]; }, result.electors, ctx.wks,
+          ctx.D, o.voting);
+      std::vector<RegionPair> voted;
+      auto field_of = [&](int v) -> const Eigen::VectorXd& {
+        return fields[std::find(cand.begin(), cand.end(), v) - cand.begin()];
+      };
+      for (const auto& p : result.voted_pairs)
+        voted.push_back(FixedRegionPair(p.source, p.target, field_of(p.source), field_of(p.target),
+                                        o.voted_disk_radius * ctx.D));
+      voted_columns = RegionalConstraints(ctx.basis, voted, o.voted_disk_strips);
+      clock.End("electors_voting");
+    }
+    FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns);
+    if (voted_columns.size() > 0)
+      problem.AddRegionTerm("voted_regions", voted_columns.A, voted_columns.B, o.voted_region_weight);
+    const SolverResult r2 = OptimizeMap(problem, solver, h.C1);
+    C2 = r2.C;
+    result.objective = r2.objective;
+    result.orthogonality_error = r2.orthogonality_error;
+    clock.End("optimize_c2");
+  } else if (o.use_fallback) {
+    // --- fallback: no symmetric pair in the invariant set.
+    result.path = "fallback";
+    double score = 0;
+    const Eigen::MatrixXd C0 = SignPatternStart(ctx, 8, 20, &score);
+    result.hypothesis_scores.push_back(score);
+    if (C0.size() == 0) throw Error("mesh", "no non-trivial symmetry candidate found");
+    C2 = ZoomOut(C0, ctx.basis, std::min(k, std::max(o.zoomout_start_k, static_cast<int>(C0.rows()))));
+    result.C1 = C2;
+    clock.End("fallback_start");
+  } else {
+    throw Error("mesh", "the invariant set holds no symmetric pair and the fallback is disabled");
+  }
+
+  // --- refine: ZoomOut from the leading block of C2 up to k.
+  if (o.refine_zoomout && o.zoomout_start_k < k) {
+    ZoomOutOptions zo;
+    zo.step = o.zoomout_step;
+    const int k0 = std::min<int>(o.zoomout_start_k, static_cast<int>(C2.rows()));
+    C2 = ZoomOut(C2.topLeftCorner(k0, k0), ctx.basis, k, zo);
+    clock.End("zoomout");
+  }
+  result.C2 = C2;
+
+  // --- 3.1 ConvertMap.
+  ConvertMapOptions co;
+  co.restrict_to_parts = o.restrict_to_parts;
+  std::vector<int> T = ConvertMap(C2, ctx.basis, reliable, co);
+  clock.End("convert_map");
+
+  // --- verify.
+  std::vector<int> imageS(S.size());
+  for (size_t i = 0; i < S.size(); ++i) imageS[i] = T[S[i]];
+  result.distortion = SourceDistortion(ctx.agd, imageS, ctx.D);
+  result.involution_rate = InvolutionRate(ctx.V, ctx.F, T, 0.02 * ctx.D);
+  // Confidence: distortion of a good symmetry is ~0.01-0.02 of the diameter; a
+  // wrong one 0.05 and more.
+  const double dist_conf = std::clamp(1.0 - (result.distortion - 0.02) / 0.04, 0.0, 1.0);
+  result.confidence = dist_conf * result.involution_rate;
+  result.reliable = result.confidence >= 0.5;
+  result.regions = reliable;
+  clock.End("verify");
+
+  // --- back to the input numbering.
+  const int n_in = mesh.num_vertices();
+  result.vertex_map.resize(n_in);
+  for (int v = 0; v < n_in; ++v) {
+    const int c = cleaned.old_to_new[v];
+    result.vertex_map[v] = c < 0 ? v : cleaned.new_to_old[T[c]];
+  }
+  auto to_input = [&](int v) { return cleaned.new_to_old[v]; };
+  vset.points.clear();
+  for (int v : pts) vset.points.push_back(to_input(v));
+  for (int& v : vset.samples) v = to_input(v);
+  for (auto& path : vset.paths)
+    for (int& v : path) v = to_input(v);
+  result.invariant_set = std::move(vset);
+  for (auto& [a, b] : P1.pairs) a = to_input(a), b = to_input(b);
+  for (int& v : P1.stationary) v = to_input(v);
+  result.pairs = std::move(P1);
+  for (auto& g : result.electors) {
+    g.source = to_input(g.source);
+    g.target = to_input(g.target);
+    for (auto& [a, b] : g.electors) a = to_input(a), b = to_input(b);
+  }
+  for (auto& p : result.voted_pairs) p.source = to_input(p.source), p.target = to_input(p.target);
+  result.timings.push_back({"total", Seconds(t_total)});
+  return result;
+}
+
+}  // namespace pcofm

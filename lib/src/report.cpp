@@ -1,0 +1,64 @@
+#include "pcofm/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include "pcofm/options.h"
+
+namespace pcofm {
+
+std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& options,
+                               const ReportInput& input, int indent) {
+  using json = nlohmann::json;
+  json j;
+  j["input"] = {{"path", input.path}, {"vertices", input.num_vertices}, {"faces", input.num_faces}};
+  j["mesh"] = {{"vertices", r.num_vertices}, {"faces", r.num_faces}, {"repairs", r.repairs},
+               {"max_geodesic_distance", r.max_geodesic_distance}};
+  j["options"] = json::parse(DetectOptionsToJson(options, -1));
+  json stages = json::array();
+  double total = 0;
+  for (const auto& s : r.timings) {
+    if (s.name == "total") {
+      total = s.seconds;
+      continue;
+    }
+    stages.push_back({{"name", s.name}, {"seconds", s.seconds}});
+  }
+  j["stages"] = stages;
+  j["seconds_total"] = total;
+  int electors = 0;
+  for (const auto& g : r.electors) electors += static_cast<int>(g.electors.size());
+  j["counts"] = {{"invariant_set", r.invariant_set.points.size()},
+                 {"pairs_p1", r.pairs.pairs.size()},
+                 {"stationary", r.pairs.stationary.size()},
+                 {"elector_groups", r.electors.size()},
+                 {"electors", electors},
+                 {"voted_pairs_p2", r.voted_pairs.size()},
+                 {"maps_scored", r.pairs.maps_scored},
+                 {"ambiguous_maps", r.pairs.ambiguous.size()}};
+  const auto& t = r.pairs.thresholds;
+  j["thresholds"] = {{"max_distortion", t.max_distortion}, {"mean_distortion", t.mean_distortion},
+                     {"agd", t.agd}, {"hks", t.hks}, {"wks", t.wks}, {"eps_sdf", r.eps_sdf}};
+  j["objective"] = r.objective;
+  j["orthogonality_error"] = r.orthogonality_error;
+  j["confidence"] = r.confidence;
+  j["involution_rate"] = r.involution_rate;
+  j["distortion"] = r.distortion;
+  j["reliable"] = r.reliable;
+  j["path"] = r.path;
+  j["fallback_used"] = r.path == "fallback";
+  j["hypothesis"] = r.hypothesis;
+  j["hypothesis_scores"] = r.hypothesis_scores;
+  j["invariant_set"] = r.invariant_set.points;
+  json pairs = json::array();
+  for (const auto& [a, b] : r.pairs.pairs) pairs.push_back({a, b});
+  j["pairs"] = pairs;
+  j["stationary"] = r.pairs.stationary;
+  json voted = json::array();
+  for (const auto& p : r.voted_pairs)
+    voted.push_back({{"source", p.source}, {"target", p.target}, {"votes", p.votes},
+                     {"group_size", p.group_size}});
+  j["voted_pairs"] = voted;
+  return j.dump(indent);
+}
+
+}  // namespace pcofm
