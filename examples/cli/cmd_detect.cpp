@@ -19,7 +19,8 @@
 namespace pcofm::cli {
 namespace {
 
-const char kUsage[] = R"(usage: pcofm detect MESH [--out-map FILE] [--out-ply FILE] [--out-pairs FILE]
+const char kUsage[] =
+    R"(usage: pcofm detect MESH [--out-map FILE] [--out-ply FILE] [--out-pairs FILE]
                     [--report FILE.json] [--solver NAME] [--no-voting] [--k N]
                     [--options FILE] [--set NAME=VALUE]... [--quiet]
 
@@ -132,7 +133,8 @@ int RunDetect(const std::vector<std::string>& args) {
   ReportInput input{path, mesh.num_vertices(), mesh.num_faces()};
   if (ok) {
     if (!out_map.empty()) SaveVertexMap(out_map, result.vertex_map);
-    if (!out_ply.empty()) SaveMesh(out_ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
+    if (!out_ply.empty())
+      SaveMesh(out_ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
     if (!out_pairs.empty())
       WriteFileAtomically(out_pairs, [&](std::ostream& os) {
         os << "# pcofm symmetric pairs: set source target (0-based vertex indices)\n";
@@ -149,10 +151,10 @@ int RunDetect(const std::vector<std::string>& args) {
       os << SymmetryReportJson(result, options, input) << '\n';
     });
   if (!quiet)
-    std::fprintf(stderr,
-                 "pcofm: %s: path %s, |V| %zu, |P1| %zu, |P2| %zu, confidence %.2f, %.2f s total\n",
-                 path.c_str(), result.path.c_str(), result.invariant_set.points.size(),
-                 result.pairs.pairs.size(), result.voted_pairs.size(), result.confidence, elapsed());
+    std::fprintf(
+        stderr, "pcofm: %s: path %s, |V| %zu, |P1| %zu, |P2| %zu, confidence %.2f, %.2f s total\n",
+        path.c_str(), result.path.c_str(), result.invariant_set.points.size(),
+        result.pairs.pairs.size(), result.voted_pairs.size(), result.confidence, elapsed());
   if (!ok) {
     std::fprintf(stderr, "pcofm: %s: no reliable symmetry found (confidence %.2f)\n", path.c_str(),
                  result.confidence);

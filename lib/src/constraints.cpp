@@ -108,7 +108,8 @@ void ConstraintColumns::Append(const ConstraintColumns& other) {
   B.swap(b);
 }
 
-ConstraintColumns DescriptorConstraints(const Eigenbasis& basis, const Eigen::MatrixXd& descriptors) {
+ConstraintColumns DescriptorConstraints(const Eigenbasis& basis,
+                                        const Eigen::MatrixXd& descriptors) {
   ConstraintColumns c;
   c.A = basis.Project(descriptors);
   for (Eigen::Index j = 0; j < c.A.cols(); ++j) {
@@ -119,8 +120,8 @@ ConstraintColumns DescriptorConstraints(const Eigenbasis& basis, const Eigen::Ma
   return c;
 }
 
-ConstraintColumns RegionalConstraints(const Eigenbasis& basis, const std::vector<RegionPair>& regions,
-                                      int num_strips) {
+ConstraintColumns RegionalConstraints(const Eigenbasis& basis,
+                                      const std::vector<RegionPair>& regions, int num_strips) {
   if (num_strips < 1) throw Error("num_strips", "must be at least 1");
   const Eigen::Index n = basis.eigenvectors.rows();
   auto rings = [&](const Region& r) {

@@ -20,7 +20,8 @@ std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
     for (int v : p.source.vertices) in_part[v] = true;
     for (int v : p.target.vertices) in_part[v] = true;
     groups.push_back({p.source.vertices, p.target.vertices});
-    if (p.source.center != p.target.center) groups.push_back({p.target.vertices, p.source.vertices});
+    if (p.source.center != p.target.center)
+      groups.push_back({p.target.vertices, p.source.vertices});
   }
   SearchGroup rest;
   for (int v = 0; v < n; ++v)

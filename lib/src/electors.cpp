@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "geodesic_ball.h"
-#include "pcofm/establish_pairs.h"
 #include "pcofm/error.h"
+#include "pcofm/establish_pairs.h"
 
 namespace pcofm {
 namespace {
@@ -32,7 +32,8 @@ std::vector<int> SpreadSamples(const std::vector<int>& pool, const Eigen::Matrix
 }
 
 // argmin over `targets` of || Phi_y - q ||.
-int NearestIn(const std::vector<int>& targets, const Eigen::MatrixXd& phi, const Eigen::VectorXd& q) {
+int NearestIn(const std::vector<int>& targets, const Eigen::MatrixXd& phi,
+              const Eigen::VectorXd& q) {
   int best = -1;
   double bd = std::numeric_limits<double>::infinity();
   for (int y : targets) {
@@ -64,7 +65,8 @@ std::vector<ElectorGroup> SelectElectors(const Eigen::MatrixXd& C, const Eigenba
       const Region& from = dir == 0 ? p.source : p.target;
       const Region& to = dir == 0 ? p.target : p.source;
       if (to.vertices.empty()) continue;
-      for (int x : SpreadSamples(from.vertices, basis.eigenvectors.leftCols(std::min(k, 3)), per_side)) {
+      for (int x :
+           SpreadSamples(from.vertices, basis.eigenvectors.leftCols(std::min(k, 3)), per_side)) {
         const Eigen::VectorXd q = C * phi.row(x).transpose();
         const int y = NearestIn(to.vertices, phi, q);
         if (dir == 0)
@@ -98,7 +100,8 @@ std::vector<int> VotingCandidates(const Eigen::MatrixXd& V, const Eigen::MatrixX
   std::vector<int> out;
   std::vector<bool> taken(n, false);
   for (int j = 0; j < energies; ++j) {
-    const int col = energies == 1 ? e / 2 : static_cast<int>(std::lround((e - 1) * (j + 0.5) / energies));
+    const int col =
+        energies == 1 ? e / 2 : static_cast<int>(std::lround((e - 1) * (j + 0.5) / energies));
     const auto w = wks.col(col);
     std::vector<std::pair<double, int>> maxima;
     for (int v = 0; v < n; ++v) {
@@ -128,11 +131,11 @@ std::vector<int> VotingCandidates(const Eigen::MatrixXd& V, const Eigen::MatrixX
   return out;
 }
 
-std::vector<VotedPair> ElectorsVoting(
-    const std::vector<int>& candidates,
-    const std::function<const Eigen::VectorXd&(int)>& distance,
-    const std::vector<ElectorGroup>& groups, const Eigen::MatrixXd& wks,
-    double max_geodesic_distance, const VotingOptions& options) {
+std::vector<VotedPair> ElectorsVoting(const std::vector<int>& candidates,
+                                      const std::function<const Eigen::VectorXd&(int)>& distance,
+                                      const std::vector<ElectorGroup>& groups,
+                                      const Eigen::MatrixXd& wks, double max_geodesic_distance,
+                                      const VotingOptions& options) {
   const int m = static_cast<int>(candidates.size());
   const double delta = options.asym_factor * max_geodesic_distance;
   struct Scored {
@@ -196,7 +199,8 @@ std::vector<VotedPair> ElectorsVoting(
     const double fy = static_cast<double>(y.pair.votes) / y.pair.group_size;
     if (fx != fy) return fx > fy;
     if (x.asym_sum != y.asym_sum) return x.asym_sum < y.asym_sum;
-    return std::make_pair(x.pair.source, x.pair.target) < std::make_pair(y.pair.source, y.pair.target);
+    return std::make_pair(x.pair.source, x.pair.target) <
+           std::make_pair(y.pair.source, y.pair.target);
   });
   std::vector<VotedPair> out;
   std::vector<int> used;

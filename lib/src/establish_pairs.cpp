@@ -24,7 +24,8 @@ std::vector<double> BoxFilter(const std::vector<double>& x, int r) {
 }
 
 // Enumerates maps over n points: all permutations, or involutions only.
-void ForEachMap(int n, bool involutions_only, const std::function<void(const std::vector<int>&)>& f) {
+void ForEachMap(int n, bool involutions_only,
+                const std::function<void(const std::vector<int>&)>& f) {
   std::vector<int> image(n);
   if (!involutions_only) {
     std::iota(image.begin(), image.end(), 0);
@@ -89,12 +90,21 @@ double AutomaticThreshold(std::vector<double> values, const ThresholdOptions& op
   for (int i = 0; i + 1 < n; ++i) g[i] = y[i + 1] - y[i];
   const double gmax = *std::max_element(g.begin(), g.end());
   if (!(gmax > 0)) return values.back();  // flat: every map is alike
+  int peak = static_cast<int>(std::max_element(g.begin(), g.end()) - g.begin());
   for (int i = 0; i + 1 < n - 1; ++i) {
     const bool rising = i == 0 || g[i] >= g[i - 1];
-    if (rising && g[i] > g[i + 1] && g[i] >= options.min_peak_fraction * gmax) return values[i];
+    if (rising && g[i] > g[i + 1] && g[i] >= options.min_peak_fraction * gmax) {
+      peak = i;
+      break;
+    }
   }
-  const int imax = static_cast<int>(std::max_element(g.begin(), g.end()) - g.begin());
-  return values[imax];
+  // Smoothing decides which jump; the raw curve says where it is: the largest
+  // raw gap within the smoothing window around the peak.
+  const int lo = std::max(0, peak - 3 * r), hi = std::min(n - 2, peak + 3 * r);
+  int jump = lo;
+  for (int i = lo; i <= hi; ++i)
+    if (values[i + 1] - values[i] > values[jump + 1] - values[jump]) jump = i;
+  return values[jump];
 }
 
 PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd& geodesic,

@@ -31,7 +31,8 @@ std::vector<long long> ReadIndexLines(const std::string& path, int per_line) {
       out.push_back(x);
     }
     std::string rest;
-    if (ls >> rest) throw Error(path, "line " + std::to_string(line_no) + ": unexpected '" + rest + "'");
+    if (ls >> rest)
+      throw Error(path, "line " + std::to_string(line_no) + ": unexpected '" + rest + "'");
   }
   if (out.empty()) throw Error(path, "no entries");
   return out;
@@ -81,8 +82,8 @@ MapEvaluation EvaluateSymmetryMap(const Eigen::MatrixXd& V, const Eigen::MatrixX
   std::vector<int> targets;
   for (const auto& [u, v] : pairs) {
     if (u < 0 || u >= n || v < 0 || v >= n)
-      throw Error("pairs", "vertex index out of range for a mesh of " + std::to_string(n) +
-                               " vertices");
+      throw Error("pairs",
+                  "vertex index out of range for a mesh of " + std::to_string(n) + " vertices");
     targets.push_back(v);
   }
   MapEvaluation ev;

@@ -32,7 +32,7 @@ BallSearch::BallSearch(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
 }
 
 const std::vector<std::pair<int, double>>& BallSearch::Ball(const std::vector<int>& sources,
-                                                           double radius) const {
+                                                            double radius) const {
   // Reset only what the previous query touched.
   for (const auto& [v, d] : ball_) dist_[v] = std::numeric_limits<double>::infinity();
   ball_.clear();

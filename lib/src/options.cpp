@@ -70,7 +70,9 @@ Field IntField(std::string name, std::string doc, Get member) {
     return std::to_string(member(const_cast<DetectOptions&>(o)));
   };
   f.set = [member, n](DetectOptions& o, const std::string& v) { member(o) = ParseInt(n, v); };
-  f.to_json = [member](const DetectOptions& o) { return json(member(const_cast<DetectOptions&>(o))); };
+  f.to_json = [member](const DetectOptions& o) {
+    return json(member(const_cast<DetectOptions&>(o)));
+  };
   return f;
 }
 
@@ -83,7 +85,9 @@ Field DoubleField(std::string name, std::string doc, Get member) {
     return FormatDouble(member(const_cast<DetectOptions&>(o)));
   };
   f.set = [member, n](DetectOptions& o, const std::string& v) { member(o) = ParseDouble(n, v); };
-  f.to_json = [member](const DetectOptions& o) { return json(member(const_cast<DetectOptions&>(o))); };
+  f.to_json = [member](const DetectOptions& o) {
+    return json(member(const_cast<DetectOptions&>(o)));
+  };
   return f;
 }
 
@@ -96,7 +100,9 @@ Field BoolField(std::string name, std::string doc, Get member) {
     return std::string(member(const_cast<DetectOptions&>(o)) ? "true" : "false");
   };
   f.set = [member, n](DetectOptions& o, const std::string& v) { member(o) = ParseBool(n, v); };
-  f.to_json = [member](const DetectOptions& o) { return json(member(const_cast<DetectOptions&>(o))); };
+  f.to_json = [member](const DetectOptions& o) {
+    return json(member(const_cast<DetectOptions&>(o)));
+  };
   return f;
 }
 
@@ -128,30 +134,37 @@ Field ChoiceField(std::string name, std::string doc, std::vector<std::string> na
   return f;
 }
 
-#define M(expr) [](DetectOptions & o) -> auto& { return o.expr; }
+#define M(expr) \
+  [](DetectOptions & o) -> auto& { return o.expr; }
 
 const std::vector<Field>& Fields() {
   static const std::vector<Field> fields = [] {
     std::vector<Field> f;
     // Clean-up.
     f.push_back(BoolField("clean.keep_largest_component",
-                          "work on the largest connected component only", M(clean.keep_largest_component)));
+                          "work on the largest connected component only",
+                          M(clean.keep_largest_component)));
     f.push_back(BoolField("clean.remove_isolated_vertices", "drop vertices used by no face",
                           M(clean.remove_isolated_vertices)));
-    f.push_back(BoolField("clean.remove_duplicate_faces", "drop repeated faces", M(clean.remove_duplicate_faces)));
+    f.push_back(BoolField("clean.remove_duplicate_faces", "drop repeated faces",
+                          M(clean.remove_duplicate_faces)));
     f.push_back(BoolField("clean.remove_degenerate_faces", "drop zero-area faces",
                           M(clean.remove_degenerate_faces)));
     // Basis.
     f.push_back(IntField("basis.k", "number of Laplace-Beltrami eigenpairs", M(basis.k)));
     f.push_back(ChoiceField<LaplacianNormalization>(
         "basis.normalization", "mass: W x = l M x; none: W x = l x (the paper)", {"mass", "none"},
-        {LaplacianNormalization::kLumpedMass, LaplacianNormalization::kNone}, M(basis.normalization)));
+        {LaplacianNormalization::kLumpedMass, LaplacianNormalization::kNone},
+        M(basis.normalization)));
     f.push_back(ChoiceField<ShiftInvertSolver>(
-        "basis.solver", "factorisation of the shift-invert operator", {"cholmod", "ldlt", "sparselu"},
-        {ShiftInvertSolver::kCholmod, ShiftInvertSolver::kSimplicialLDLT, ShiftInvertSolver::kSparseLU},
+        "basis.solver", "factorisation of the shift-invert operator",
+        {"cholmod", "ldlt", "sparselu"},
+        {ShiftInvertSolver::kCholmod, ShiftInvertSolver::kSimplicialLDLT,
+         ShiftInvertSolver::kSparseLU},
         M(basis.solver)));
     f.push_back(IntField("basis.ncv", "Lanczos subspace size (0: automatic)", M(basis.ncv)));
-    f.push_back(DoubleField("basis.tolerance", "eigensolver relative tolerance", M(basis.tolerance)));
+    f.push_back(
+        DoubleField("basis.tolerance", "eigensolver relative tolerance", M(basis.tolerance)));
     // Descriptors.
     f.push_back(IntField("hks.num_scales", "HKS time scales", M(hks.num_scales)));
     f.push_back(IntField("wks.num_energies", "WKS energies", M(wks.num_energies)));
@@ -166,58 +179,84 @@ const std::vector<Field>& Fields() {
     // 1.1 ExtractInvariantSet.
     f.push_back(IntField("invariant_set.num_samples", "farthest-point samples (the paper: 9)",
                          M(invariant_set.num_samples)));
-    f.push_back(DoubleField("invariant_set.radius_factor", "climbing ball radius / max geodesic (0.2)",
+    f.push_back(DoubleField("invariant_set.radius_factor",
+                            "climbing ball radius / max geodesic (0.2)",
                             M(invariant_set.radius_factor)));
-    f.push_back(IntField("invariant_set.max_iterations", "climbing steps bound", M(invariant_set.max_iterations)));
+    f.push_back(IntField("invariant_set.max_iterations", "climbing steps bound",
+                         M(invariant_set.max_iterations)));
     // 1.2 EstablishPairs.
     f.push_back(BoolField("pairs.involutions_only", "score involutions only, not all n! maps",
                           M(pairs.involutions_only)));
-    f.push_back(IntField("pairs.max_points", "above this many points, involutions only", M(pairs.max_points)));
+    f.push_back(IntField("pairs.max_points", "above this many points, involutions only",
+                         M(pairs.max_points)));
     f.push_back(DoubleField("pairs.threshold.smoothing", "sorted-curve smoothing (samples)",
                             M(pairs.threshold.smoothing)));
     f.push_back(DoubleField("pairs.threshold.min_peak_fraction",
-                            "gradient peak needed, as a fraction of the largest", M(pairs.threshold.min_peak_fraction)));
+                            "gradient peak needed, as a fraction of the largest",
+                            M(pairs.threshold.min_peak_fraction)));
     // 1.3 BuildConstraints.
-    f.push_back(IntField("sdf_threshold.clusters", "k-means clusters of the SDF (4)", M(sdf_threshold.clusters)));
-    f.push_back(DoubleField("regions.min_radius", "smallest disk radius / max geodesic", M(regions.min_radius)));
-    f.push_back(DoubleField("regions.max_radius", "largest disk radius / max geodesic", M(regions.max_radius)));
-    f.push_back(DoubleField("regions.radius_step", "disk growth step / max geodesic", M(regions.radius_step)));
-    f.push_back(BoolField("regions.use_sdf", "grow disks while mean SDF < eps_SDF", M(regions.use_sdf)));
+    f.push_back(IntField("sdf_threshold.clusters", "k-means clusters of the SDF (4)",
+                         M(sdf_threshold.clusters)));
+    f.push_back(DoubleField("regions.min_radius", "smallest disk radius / max geodesic",
+                            M(regions.min_radius)));
+    f.push_back(DoubleField("regions.max_radius", "largest disk radius / max geodesic",
+                            M(regions.max_radius)));
+    f.push_back(DoubleField("regions.radius_step", "disk growth step / max geodesic",
+                            M(regions.radius_step)));
+    f.push_back(
+        BoolField("regions.use_sdf", "grow disks while mean SDF < eps_SDF", M(regions.use_sdf)));
     f.push_back(IntField("num_strips", "rings per disk", M(num_strips)));
-    f.push_back(DoubleField("voted_disk_radius", "disk radius of voted pairs / max geodesic", M(voted_disk_radius)));
+    f.push_back(DoubleField("voted_disk_radius", "disk radius of voted pairs / max geodesic",
+                            M(voted_disk_radius)));
     f.push_back(IntField("voted_disk_strips", "rings per voted disk", M(voted_disk_strips)));
     // 1.5 / 2.1 electors and voting.
     f.push_back(IntField("electors.max_electors_per_group", "electors per initial pair",
                          M(electors.max_electors_per_group)));
-    f.push_back(IntField("candidates.num_energies", "WKS energies giving candidates", M(candidates.num_energies)));
-    f.push_back(DoubleField("candidates.nms_radius", "local-maximum ball / max geodesic", M(candidates.nms_radius)));
-    f.push_back(IntField("candidates.max_candidates", "candidate points at most", M(candidates.max_candidates)));
-    f.push_back(DoubleField("voting.asym_factor", "vote if asym < this x max geodesic (0.07)", M(voting.asym_factor)));
-    f.push_back(DoubleField("voting.vote_fraction", "votes needed / group size (0.5)", M(voting.vote_fraction)));
-    f.push_back(DoubleField("voting.wks_threshold", "max WKS difference of a pair (0.15)", M(voting.wks_threshold)));
+    f.push_back(IntField("candidates.num_energies", "WKS energies giving candidates",
+                         M(candidates.num_energies)));
+    f.push_back(DoubleField("candidates.nms_radius", "local-maximum ball / max geodesic",
+                            M(candidates.nms_radius)));
+    f.push_back(IntField("candidates.max_candidates", "candidate points at most",
+                         M(candidates.max_candidates)));
+    f.push_back(DoubleField("voting.asym_factor", "vote if asym < this x max geodesic (0.07)",
+                            M(voting.asym_factor)));
+    f.push_back(DoubleField("voting.vote_fraction", "votes needed / group size (0.5)",
+                            M(voting.vote_fraction)));
+    f.push_back(DoubleField("voting.wks_threshold", "max WKS difference of a pair (0.15)",
+                            M(voting.wks_threshold)));
     f.push_back(BoolField("use_voting", "run the voting stage (2.1-2.3)", M(use_voting)));
     // Eq. 6.
     f.push_back(DoubleField("lambda", "weight of ||CR - RC||^2 (the paper: 0.1)", M(lambda)));
-    f.push_back(DoubleField("descriptor_weight", "weight of the HKS/WKS columns", M(descriptor_weight)));
-    f.push_back(DoubleField("region_weight", "weight of the initial regional columns", M(region_weight)));
-    f.push_back(DoubleField("voted_region_weight", "weight of the voted regional columns", M(voted_region_weight)));
+    f.push_back(
+        DoubleField("descriptor_weight", "weight of the HKS/WKS columns", M(descriptor_weight)));
+    f.push_back(
+        DoubleField("region_weight", "weight of the initial regional columns", M(region_weight)));
+    f.push_back(DoubleField("voted_region_weight", "weight of the voted regional columns",
+                            M(voted_region_weight)));
     f.push_back(ChoiceField<SolverType>(
-        "solver.name", "Eq. 6 solver", {"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls", "ir", "zoomout"},
-        {SolverType::kCeresLbfgs, SolverType::kCeresTrustRegion, SolverType::kWenYin, SolverType::kLeastSquares,
-         SolverType::kIterativeRefinement, SolverType::kZoomOut},
+        "solver.name", "Eq. 6 solver",
+        {"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls", "ir", "zoomout"},
+        {SolverType::kCeresLbfgs, SolverType::kCeresTrustRegion, SolverType::kWenYin,
+         SolverType::kLeastSquares, SolverType::kIterativeRefinement, SolverType::kZoomOut},
         M(solver.solver)));
-    f.push_back(IntField("solver.max_iterations", "solver iteration limit", M(solver.max_iterations)));
+    f.push_back(
+        IntField("solver.max_iterations", "solver iteration limit", M(solver.max_iterations)));
     f.push_back(DoubleField("solver.gradient_tolerance", "relative Riemannian gradient tolerance",
                             M(solver.gradient_tolerance)));
-    f.push_back(DoubleField("solver.function_tolerance", "relative decrease tolerance", M(solver.function_tolerance)));
+    f.push_back(DoubleField("solver.function_tolerance", "relative decrease tolerance",
+                            M(solver.function_tolerance)));
     f.push_back(DoubleField("solver.max_seconds", "time limit per solve", M(solver.max_seconds)));
     // Beyond the paper.
-    f.push_back(IntField("num_hypotheses", "invariant-set involutions tried (1: the paper)", M(num_hypotheses)));
-    f.push_back(BoolField("use_fallback", "sign-pattern start when no pair is found", M(use_fallback)));
+    f.push_back(IntField("num_hypotheses", "invariant-set involutions tried (1: the paper)",
+                         M(num_hypotheses)));
+    f.push_back(
+        BoolField("use_fallback", "sign-pattern start when no pair is found", M(use_fallback)));
     f.push_back(IntField("min_pairs", "fewer symmetric pairs: fallback", M(min_pairs)));
     f.push_back(BoolField("refine_zoomout", "ZoomOut refinement of C2", M(refine_zoomout)));
-    f.push_back(IntField("zoomout_start_k", "ZoomOut starts from this leading block", M(zoomout_start_k)));
-    f.push_back(IntField("zoomout_step", "basis functions added per ZoomOut step", M(zoomout_step)));
+    f.push_back(
+        IntField("zoomout_start_k", "ZoomOut starts from this leading block", M(zoomout_start_k)));
+    f.push_back(
+        IntField("zoomout_step", "basis functions added per ZoomOut step", M(zoomout_step)));
     f.push_back(BoolField("restrict_to_parts", "ConvertMap searches parts in their partner part",
                           M(restrict_to_parts)));
     f.push_back(IntField("num_threads", "threads for independent stages", M(num_threads)));
@@ -310,7 +349,8 @@ void ParseDetectOptions(const std::string& text, const std::string& name, bool y
       stack.emplace_back(indent, prefix + key);
       continue;
     }
-    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') && value.back() == value.front())
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
+        value.back() == value.front())
       value = value.substr(1, value.size() - 2);
     SetDetectOption(options, prefix + key, value);
   }
@@ -319,7 +359,7 @@ void ParseDetectOptions(const std::string& text, const std::string& name, bool y
 void LoadDetectOptions(const std::string& path, DetectOptions* options) {
   const std::string text = ReadFileToString(path, 1 << 20);
   const bool yaml = path.size() >= 5 && (path.substr(path.size() - 5) == ".yaml" ||
-                                          path.substr(path.size() - 4) == ".yml");
+                                         path.substr(path.size() - 4) == ".yml");
   ParseDetectOptions(text, path, yaml, options);
 }
 

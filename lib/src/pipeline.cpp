@@ -45,17 +45,6 @@ class StageClock {
   Clock::time_point start_ = Clock::now();
 };
 
-// Everything the stages share, on the cleaned, unit-area mesh.
-struct Context {
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  Eigenbasis basis;
-  Eigen::MatrixXd hks, wks;
-  AgdResult agd;
-  Eigen::VectorXd sdf;
-  double D = 1;  // max geodesic distance (unit-area units)
-};
-
 // One symmetry hypothesis over the invariant set and what it leads to.
 struct Hypothesis {
   std::vector<std::pair<int, int>> pairs;  // vertex ids (cleaned numbering)
@@ -108,7 +97,7 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
   return count ? sum / count / D : 0.0;
 }
 
-FunctionalMapProblem MakeProblem(const Context& ctx, const DetectOptions& o,
+FunctionalMapProblem MakeProblem(const PreparedShape& ctx, const DetectOptions& o,
                                  const ConstraintColumns& descriptors,
                                  const ConstraintColumns& regions) {
   FunctionalMapProblem problem(ctx.basis.k());
@@ -116,8 +105,8 @@ FunctionalMapProblem MakeProblem(const Context& ctx, const DetectOptions& o,
   if (regions.size() > 0) problem.AddRegionTerm("regions", regions.A, regions.B, o.region_weight);
   // The commutativity term scaled so that lambda is relative to the descriptor
   // columns' unit norms: eigenvalues divided by the largest one.
-  problem.AddLaplacianCommutativity("laplacian", ctx.basis.eigenvalues / ctx.basis.eigenvalues.maxCoeff(),
-                                    o.lambda);
+  problem.AddLaplacianCommutativity(
+      "laplacian", ctx.basis.eigenvalues / ctx.basis.eigenvalues.maxCoeff(), o.lambda);
   return problem;
 }
 
@@ -152,7 +141,7 @@ double InvolutionRate(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const 
 // The fallback start: the sign pattern s of the first m non-constant
 // eigenfunctions (C0 = diag(1, s)) whose induced map, refined by a small ZoomOut
 // on the AGD sources, is the least distorted non-trivial involution.
-Eigen::MatrixXd SignPatternStart(const Context& ctx, int m, int k_end, double* best_score) {
+Eigen::MatrixXd SignPatternStart(const PreparedShape& ctx, int m, int k_end, double* best_score) {
   const std::vector<int>& S = ctx.agd.sources;
   const int ns = static_cast<int>(S.size());
   const int kmax = std::min({k_end, ctx.basis.k(), ns});
@@ -178,8 +167,9 @@ Eigen::MatrixXd SignPatternStart(const Context& ctx, int m, int k_end, double* b
     }
     std::vector<int> verts(ns);
     for (int i = 0; i < ns; ++i) verts[i] = S[image[i]];
-    if (SourceDisplacement(ctx.agd, verts, ctx.D) < 0.05) continue;  // ~ the identity
-    const double score = SourceDistortion(ctx.agd, verts, ctx.D);
+    if (SourceDisplacement(ctx.agd, verts, ctx.max_geodesic_distance) < 0.05)
+      continue;  // ~ the identity
+    const double score = SourceDistortion(ctx.agd, verts, ctx.max_geodesic_distance);
     if (score < *best_score) {
       *best_score = score;
       best = C;
@@ -190,30 +180,30 @@ Eigen::MatrixXd SignPatternStart(const Context& ctx, int m, int k_end, double* b
 
 }  // namespace
 
-SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
-  SymmetryResult result;
-  StageClock clock(&result.timings, &o.progress);
-  const auto t_total = Clock::now();
+PreparedShape::PreparedShape() = default;
+PreparedShape::~PreparedShape() = default;
+PreparedShape::PreparedShape(PreparedShape&&) noexcept = default;
+PreparedShape& PreparedShape::operator=(PreparedShape&&) noexcept = default;
+
+PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
+  PreparedShape ctx;
+  StageClock clock(&ctx.timings, &o.progress);
 
   // --- prepare: clean, unit area.
   clock.Start();
-  CleanedMesh cleaned = CleanMesh(mesh, "mesh", o.clean);
-  result.repairs = cleaned.repairs;
-  Context ctx;
-  ctx.F = cleaned.mesh.F;
-  const Eigen::RowVector3d centroid = cleaned.mesh.V.colwise().mean();
-  const double area = SurfaceArea(cleaned.mesh.V, ctx.F);
+  ctx.input_vertices = mesh.num_vertices();
+  ctx.cleaned = CleanMesh(mesh, "mesh", o.clean);
+  ctx.F = ctx.cleaned.mesh.F;
+  const Eigen::RowVector3d centroid = ctx.cleaned.mesh.V.colwise().mean();
+  const double area = SurfaceArea(ctx.cleaned.mesh.V, ctx.F);
   if (!(area > 0)) throw Error("mesh", "has zero surface area");
-  const double scale = 1.0 / std::sqrt(area);
-  ctx.V = (cleaned.mesh.V.rowwise() - centroid) * scale;
+  ctx.scale = 1.0 / std::sqrt(area);
+  ctx.V = (ctx.cleaned.mesh.V.rowwise() - centroid) * ctx.scale;
   const int n = static_cast<int>(ctx.V.rows());
-  result.num_vertices = n;
-  result.num_faces = static_cast<int>(ctx.F.rows());
   if (o.basis.k + 1 >= n) throw Error("k", "must be smaller than the number of vertices");
   clock.End("prepare");
 
-  // --- basis + HKS/WKS on this thread; AGD, SDF and the heat solver beside it.
-  std::unique_ptr<HeatGeodesics> heat;
+  // --- basis + HKS/WKS on this thread; AGD, the heat solver and SDF beside it.
   double t_agd = 0, t_sdf = 0, t_heat = 0;
   std::exception_ptr side_error;
   auto side = [&] {
@@ -222,7 +212,7 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
       ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd);
       t_agd = Seconds(t);
       t = Clock::now();
-      heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
+      ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
       t_heat = Seconds(t);
       t = Clock::now();
       ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf);
@@ -233,25 +223,57 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   };
   std::thread worker;
   if (o.num_threads > 1) worker = std::thread(side);
-  auto t = Clock::now();
-  ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
-  const double t_basis = Seconds(t);
-  t = Clock::now();
-  ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
-  ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
-  const double t_desc = Seconds(t);
+  std::exception_ptr main_error;
+  double t_basis = 0, t_desc = 0;
+  try {
+    auto t = Clock::now();
+    ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
+    t_basis = Seconds(t);
+    t = Clock::now();
+    ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
+    ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
+    t_desc = Seconds(t);
+  } catch (...) {
+    main_error = std::current_exception();
+  }
   if (worker.joinable())
     worker.join();
   else
     side();
+  if (main_error) std::rethrow_exception(main_error);
   if (side_error) std::rethrow_exception(side_error);
   clock.Add("basis", t_basis);
   clock.Add("hks_wks", t_desc);
   clock.Add("agd", t_agd);
   clock.Add("heat_factorization", t_heat);
   clock.Add("sdf", t_sdf);
-  ctx.D = ctx.agd.max_geodesic_distance;
-  result.max_geodesic_distance = ctx.D / scale;
+  ctx.max_geodesic_distance = ctx.agd.max_geodesic_distance;
+  if (!(ctx.max_geodesic_distance > 0)) throw Error("mesh", "has no extent");
+  return ctx;
+}
+
+SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
+  const auto t = Clock::now();
+  PreparedShape shape = PrepareShape(mesh, o);
+  SymmetryResult r = DetectSymmetry(shape, o);
+  r.timings.insert(r.timings.begin(), shape.timings.begin(), shape.timings.end());
+  for (auto& s : r.timings)
+    if (s.name == "total") s.seconds = Seconds(t);
+  return r;
+}
+
+SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
+  SymmetryResult result;
+  StageClock clock(&result.timings, &o.progress);
+  const auto t_total = Clock::now();
+  const int n = static_cast<int>(ctx.V.rows());
+  const HeatGeodesics* heat = ctx.heat.get();
+  const CleanedMesh& cleaned = ctx.cleaned;
+  result.repairs = cleaned.repairs;
+  result.num_vertices = n;
+  result.num_faces = static_cast<int>(ctx.F.rows());
+  const double D = ctx.max_geodesic_distance;
+  result.max_geodesic_distance = D / ctx.scale;
   const int k = ctx.basis.k();
   const ConstraintColumns descriptors = [&] {
     ConstraintColumns c = DescriptorConstraints(ctx.basis, ctx.hks);
@@ -263,7 +285,7 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 
   // --- 1.1 ExtractInvariantSet.
   clock.Start();
-  InvariantSet vset = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, ctx.D, o.invariant_set);
+  InvariantSet vset = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
   clock.End("extract_invariant_set");
 
   // --- 1.2 EstablishPairs.
@@ -272,7 +294,7 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   const Eigen::MatrixXd dpts = heat->DistanceMatrix(pts);  // #V x np
   Eigen::MatrixXd G(np, np);
   for (int i = 0; i < np; ++i)
-    for (int j = 0; j < np; ++j) G(i, j) = 0.5 * (dpts(pts[j], i) + dpts(pts[i], j)) / ctx.D;
+    for (int j = 0; j < np; ++j) G(i, j) = 0.5 * (dpts(pts[j], i) + dpts(pts[i], j)) / D;
   Eigen::VectorXd agd_p(np);
   Eigen::MatrixXd hks_p(np, ctx.hks.cols()), wks_p(np, ctx.wks.cols());
   for (int i = 0; i < np; ++i) {
@@ -305,11 +327,11 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
     InvolutionPairs(pts, inv, G, P1.thresholds.max_distortion, &h.pairs, &h.stationary);
     if (static_cast<int>(h.pairs.size()) < o.min_pairs) continue;
     for (const auto& [a, b] : h.pairs)
-      h.regions.push_back(GrowRegionPair(a, b, column_of(a), column_of(b), ctx.sdf, result.eps_sdf,
-                                         ctx.D, o.regions));
+      h.regions.push_back(
+          GrowRegionPair(a, b, column_of(a), column_of(b), ctx.sdf, result.eps_sdf, D, o.regions));
     for (int v : h.stationary) {
       const Eigen::VectorXd d = column_of(v);
-      h.regions.push_back(GrowRegionPair(v, v, d, d, ctx.sdf, result.eps_sdf, ctx.D, o.regions));
+      h.regions.push_back(GrowRegionPair(v, v, d, d, ctx.sdf, result.eps_sdf, D, o.regions));
     }
     h.region_columns = RegionalConstraints(ctx.basis, h.regions, o.num_strips);
     hyps.push_back(std::move(h));
@@ -321,7 +343,7 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
     const FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns);
     h.C1 = OptimizeMap(problem, solver).C;
     if (hyps.size() > 1)
-      h.score = SourceDistortion(ctx.agd, MapSources(h.C1, ctx.basis.eigenvectors, S), ctx.D);
+      h.score = SourceDistortion(ctx.agd, MapSources(h.C1, ctx.basis.eigenvectors, S), D);
     else
       h.score = 0;
     result.hypothesis_scores.push_back(h.score);
@@ -332,9 +354,9 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   std::vector<RegionPair> reliable;
   if (!hyps.empty()) {
     result.path = "pairs";
-    const auto best = std::min_element(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) {
-      return a.score < b.score;
-    });
+    const auto best = std::min_element(
+        hyps.begin(), hyps.end(),
+        [](const Hypothesis& a, const Hypothesis& b) { return a.score < b.score; });
     result.hypothesis = static_cast<int>(best - hyps.begin());
     Hypothesis& h = *best;
     reliable = h.regions;
@@ -353,26 +375,27 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
         for (int v : r.target.vertices) excluded[v] = true;
       }
       const std::vector<int> cand =
-          VotingCandidates(ctx.V, ctx.F, ctx.wks, excluded, ctx.D, o.candidates);
+          VotingCandidates(ctx.V, ctx.F, ctx.wks, excluded, D, o.candidates);
       const Eigen::MatrixXd dc = heat->DistanceMatrix(cand);
       std::vector<Eigen::VectorXd> fields(cand.size());
       for (size_t i = 0; i < cand.size(); ++i) fields[i] = dc.col(static_cast<Eigen::Index>(i));
       result.voted_pairs = ElectorsVoting(
-          cand, [&](int i) -> const Eigen::VectorXd& { return fields[i]; }, result.electors, ctx.wks,
-          ctx.D, o.voting);
+          cand, [&](int i) -> const Eigen::VectorXd& { return fields[i]; }, result.electors,
+          ctx.wks, D, o.voting);
       std::vector<RegionPair> voted;
       auto field_of = [&](int v) -> const Eigen::VectorXd& {
         return fields[std::find(cand.begin(), cand.end(), v) - cand.begin()];
       };
       for (const auto& p : result.voted_pairs)
         voted.push_back(FixedRegionPair(p.source, p.target, field_of(p.source), field_of(p.target),
-                                        o.voted_disk_radius * ctx.D));
+                                        o.voted_disk_radius * D));
       voted_columns = RegionalConstraints(ctx.basis, voted, o.voted_disk_strips);
       clock.End("electors_voting");
     }
     FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns);
     if (voted_columns.size() > 0)
-      problem.AddRegionTerm("voted_regions", voted_columns.A, voted_columns.B, o.voted_region_weight);
+      problem.AddRegionTerm("voted_regions", voted_columns.A, voted_columns.B,
+                            o.voted_region_weight);
     const SolverResult r2 = OptimizeMap(problem, solver, h.C1);
     C2 = r2.C;
     result.objective = r2.objective;
@@ -385,7 +408,8 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
     const Eigen::MatrixXd C0 = SignPatternStart(ctx, 8, 20, &score);
     result.hypothesis_scores.push_back(score);
     if (C0.size() == 0) throw Error("mesh", "no non-trivial symmetry candidate found");
-    C2 = ZoomOut(C0, ctx.basis, std::min(k, std::max(o.zoomout_start_k, static_cast<int>(C0.rows()))));
+    C2 = ZoomOut(C0, ctx.basis,
+                 std::min(k, std::max(o.zoomout_start_k, static_cast<int>(C0.rows()))));
     result.C1 = C2;
     clock.End("fallback_start");
   } else {
@@ -411,8 +435,8 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   // --- verify.
   std::vector<int> imageS(S.size());
   for (size_t i = 0; i < S.size(); ++i) imageS[i] = T[S[i]];
-  result.distortion = SourceDistortion(ctx.agd, imageS, ctx.D);
-  result.involution_rate = InvolutionRate(ctx.V, ctx.F, T, 0.02 * ctx.D);
+  result.distortion = SourceDistortion(ctx.agd, imageS, D);
+  result.involution_rate = InvolutionRate(ctx.V, ctx.F, T, 0.02 * D);
   // Confidence: distortion of a good symmetry is ~0.01-0.02 of the diameter; a
   // wrong one 0.05 and more.
   const double dist_conf = std::clamp(1.0 - (result.distortion - 0.02) / 0.04, 0.0, 1.0);
@@ -422,7 +446,7 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   clock.End("verify");
 
   // --- back to the input numbering.
-  const int n_in = mesh.num_vertices();
+  const int n_in = ctx.input_vertices;
   result.vertex_map.resize(n_in);
   for (int v = 0; v < n_in; ++v) {
     const int c = cleaned.old_to_new[v];

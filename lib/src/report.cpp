@@ -11,7 +11,9 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   using json = nlohmann::json;
   json j;
   j["input"] = {{"path", input.path}, {"vertices", input.num_vertices}, {"faces", input.num_faces}};
-  j["mesh"] = {{"vertices", r.num_vertices}, {"faces", r.num_faces}, {"repairs", r.repairs},
+  j["mesh"] = {{"vertices", r.num_vertices},
+               {"faces", r.num_faces},
+               {"repairs", r.repairs},
                {"max_geodesic_distance", r.max_geodesic_distance}};
   j["options"] = json::parse(DetectOptionsToJson(options, -1));
   json stages = json::array();
@@ -36,8 +38,12 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
                  {"maps_scored", r.pairs.maps_scored},
                  {"ambiguous_maps", r.pairs.ambiguous.size()}};
   const auto& t = r.pairs.thresholds;
-  j["thresholds"] = {{"max_distortion", t.max_distortion}, {"mean_distortion", t.mean_distortion},
-                     {"agd", t.agd}, {"hks", t.hks}, {"wks", t.wks}, {"eps_sdf", r.eps_sdf}};
+  j["thresholds"] = {{"max_distortion", t.max_distortion},
+                     {"mean_distortion", t.mean_distortion},
+                     {"agd", t.agd},
+                     {"hks", t.hks},
+                     {"wks", t.wks},
+                     {"eps_sdf", r.eps_sdf}};
   j["objective"] = r.objective;
   j["orthogonality_error"] = r.orthogonality_error;
   j["confidence"] = r.confidence;
@@ -55,7 +61,9 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["stationary"] = r.pairs.stationary;
   json voted = json::array();
   for (const auto& p : r.voted_pairs)
-    voted.push_back({{"source", p.source}, {"target", p.target}, {"votes", p.votes},
+    voted.push_back({{"source", p.source},
+                     {"target", p.target},
+                     {"votes", p.votes},
                      {"group_size", p.group_size}});
   j["voted_pairs"] = voted;
   return j.dump(indent);

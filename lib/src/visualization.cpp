@@ -14,12 +14,24 @@ Eigen::RowVector3d Hsv(double h, double s, double v) {
   const double c = v * s, x = c * (1 - std::abs(std::fmod(h * 6, 2.0) - 1)), m = v - c;
   Eigen::RowVector3d rgb;
   switch (static_cast<int>(h * 6) % 6) {
-    case 0: rgb << c, x, 0; break;
-    case 1: rgb << x, c, 0; break;
-    case 2: rgb << 0, c, x; break;
-    case 3: rgb << 0, x, c; break;
-    case 4: rgb << x, 0, c; break;
-    default: rgb << c, 0, x; break;
+    case 0:
+      rgb << c, x, 0;
+      break;
+    case 1:
+      rgb << x, c, 0;
+      break;
+    case 2:
+      rgb << 0, c, x;
+      break;
+    case 3:
+      rgb << 0, x, c;
+      break;
+    case 4:
+      rgb << x, 0, c;
+      break;
+    default:
+      rgb << c, 0, x;
+      break;
   }
   return rgb.array() + m;
 }

@@ -82,12 +82,12 @@ struct ConstraintColumns {
 };
 
 // HKS/WKS preservation: descriptors #V x m -> k x m columns with A = B.
-ConstraintColumns DescriptorConstraints(const Eigenbasis& basis, const Eigen::MatrixXd& descriptors);
+ConstraintColumns DescriptorConstraints(const Eigenbasis& basis,
+                                        const Eigen::MatrixXd& descriptors);
 
 // Ring indicators of every region pair, both directions (a stationary region
 // gives one direction): 2 * num_strips columns per pair.
 ConstraintColumns RegionalConstraints(const Eigenbasis& basis,
-                                      const std::vector<RegionPair>& regions,
-                                      int num_strips = 4);
+                                      const std::vector<RegionPair>& regions, int num_strips = 4);
 
 }  // namespace pcofm

@@ -34,8 +34,8 @@ struct ElectorOptions {
 };
 
 struct ElectorGroup {
-  int source = -1, target = -1;                // the initial pair (s_i, s'_i)
-  std::vector<std::pair<int, int>> electors;   // (s_ij, s'_ij)
+  int source = -1, target = -1;               // the initial pair (s_i, s'_i)
+  std::vector<std::pair<int, int>> electors;  // (s_ij, s'_ij)
 };
 
 // C: k x k functional map, basis: the eigenbasis it is expressed in, regions:
@@ -45,8 +45,8 @@ std::vector<ElectorGroup> SelectElectors(const Eigen::MatrixXd& C, const Eigenba
                                          const ElectorOptions& options = {});
 
 struct CandidateOptions {
-  int num_energies = 5;        // WKS energies whose local maxima are taken (evenly spread)
-  double nms_radius = 0.05;    // x D: a local maximum is the largest value in this ball
+  int num_energies = 5;      // WKS energies whose local maxima are taken (evenly spread)
+  double nms_radius = 0.05;  // x D: a local maximum is the largest value in this ball
   int max_candidates = 200;
 };
 
@@ -58,9 +58,9 @@ std::vector<int> VotingCandidates(const Eigen::MatrixXd& V, const Eigen::MatrixX
                                   const CandidateOptions& options = {});
 
 struct VotingOptions {
-  double asym_factor = 0.07;   // delta_1 / max geodesic distance
-  double vote_fraction = 0.5;  // votes needed / group size
-  double wks_threshold = 0.15; // max DescriptorDifference of the pair's WKS
+  double asym_factor = 0.07;    // delta_1 / max geodesic distance
+  double vote_fraction = 0.5;   // votes needed / group size
+  double wks_threshold = 0.15;  // max DescriptorDifference of the pair's WKS
 };
 
 struct VotedPair {
@@ -72,10 +72,10 @@ struct VotedPair {
 
 // candidates: vertex ids; distance(candidate_index) must return the #V distance
 // field from candidates[candidate_index]; groups from SelectElectors; wks #V x e.
-std::vector<VotedPair> ElectorsVoting(
-    const std::vector<int>& candidates,
-    const std::function<const Eigen::VectorXd&(int)>& distance,
-    const std::vector<ElectorGroup>& groups, const Eigen::MatrixXd& wks,
-    double max_geodesic_distance, const VotingOptions& options = {});
+std::vector<VotedPair> ElectorsVoting(const std::vector<int>& candidates,
+                                      const std::function<const Eigen::VectorXd&(int)>& distance,
+                                      const std::vector<ElectorGroup>& groups,
+                                      const Eigen::MatrixXd& wks, double max_geodesic_distance,
+                                      const VotingOptions& options = {});
 
 }  // namespace pcofm

@@ -49,7 +49,7 @@ struct EstablishPairsOptions {
 };
 
 struct PointMapScore {
-  std::vector<int> image;  // image[i] = index (into V) of T(v_i)
+  std::vector<int> image;      // image[i] = index (into V) of T(v_i)
   double max_distortion = 0;   // d_iso
   double mean_distortion = 0;  // D_iso
   double agd_difference = 0;
@@ -65,10 +65,11 @@ struct PairThresholds {
 };
 
 struct SymmetricPairs {
-  std::vector<std::pair<int, int>> pairs;  // P1 as vertex ids (a, b), a != b, each unordered pair once
-  std::vector<int> stationary;             // vertex ids with T(v) = v
-  std::vector<int> involution;             // over V (indices into V): the union as one map
-  std::vector<PointMapScore> ambiguous;    // the surviving maps, best (lowest D_iso) first
+  std::vector<std::pair<int, int>>
+      pairs;                    // P1 as vertex ids (a, b), a != b, each unordered pair once
+  std::vector<int> stationary;  // vertex ids with T(v) = v
+  std::vector<int> involution;  // over V (indices into V): the union as one map
+  std::vector<PointMapScore> ambiguous;         // the surviving maps, best (lowest D_iso) first
   std::vector<PointMapScore> best_involutions;  // lowest-D_iso non-identity involutions (for
                                                 // hypotheses), best first
   PairThresholds thresholds;

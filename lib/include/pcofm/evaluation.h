@@ -31,11 +31,11 @@ std::vector<int> LoadVertexMap(const std::string& path);
 void SaveVertexMap(const std::string& path, const std::vector<int>& map);
 
 struct MapEvaluation {
-  double eps = 0;              // sqrt(area / (20 pi)), mesh units
+  double eps = 0;                  // sqrt(area / (20 pi)), mesh units
   double correspondence_rate = 0;  // fraction of pairs with error < eps
-  double mean_error = 0;       // mean error / eps
-  double max_error = 0;        // max error / eps
-  Eigen::VectorXd errors;      // per pair, mesh units
+  double mean_error = 0;           // mean error / eps
+  double max_error = 0;            // max error / eps
+  Eigen::VectorXd errors;          // per pair, mesh units
   bool passes(double beta = 0.75) const { return correspondence_rate > beta; }
 };
 

@@ -31,10 +31,10 @@ struct InvariantSetOptions {
 };
 
 struct InvariantSet {
-  std::vector<int> points;                // the set V, sorted by decreasing AGD
-  std::vector<int> samples;               // the initial farthest-point samples
-  std::vector<std::vector<int>> paths;    // per sample: the vertices it visited
-  std::vector<bool> pruned;               // per sample
+  std::vector<int> points;              // the set V, sorted by decreasing AGD
+  std::vector<int> samples;             // the initial farthest-point samples
+  std::vector<std::vector<int>> paths;  // per sample: the vertices it visited
+  std::vector<bool> pruned;             // per sample
 };
 
 InvariantSet ExtractInvariantSet(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,

@@ -19,8 +19,8 @@
 namespace pcofm {
 
 struct OptionInfo {
-  std::string name;         // dotted
-  std::string type;         // "int", "double", "bool", or "a|b|c" for a choice
+  std::string name;  // dotted
+  std::string type;  // "int", "double", "bool", or "a|b|c" for a choice
   std::string default_value;
   std::string description;
 };

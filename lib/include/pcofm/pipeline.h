@@ -34,6 +34,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,7 @@
 #include "pcofm/eigenbasis.h"
 #include "pcofm/electors.h"
 #include "pcofm/establish_pairs.h"
+#include "pcofm/geodesics.h"
 #include "pcofm/invariant_set.h"
 #include "pcofm/mesh.h"
 #include "pcofm/mesh_validation.h"
@@ -70,24 +72,24 @@ struct DetectOptions {
   int voted_disk_strips = 1;
   ElectorOptions electors;
   CandidateOptions candidates;
-  VotingOptions voting;             // 0.07, 1/2, 0.15
+  VotingOptions voting;  // 0.07, 1/2, 0.15
   bool use_voting = true;
 
   // Eq. 6: weights of the terms.
-  double lambda = 0.1;              // commutativity weight (the paper: 0.1)
+  double lambda = 0.1;  // commutativity weight (the paper: 0.1)
   double descriptor_weight = 1.0;
   double region_weight = 1.0;
   double voted_region_weight = 1.0;
-  SolverOptions solver;             // ceres-lbfgs by default
+  SolverOptions solver;  // ceres-lbfgs by default
 
-  int num_hypotheses = 4;           // 1 = the paper's single union of ambiguous maps
+  int num_hypotheses = 4;  // 1 = the paper's single union of ambiguous maps
   bool use_fallback = true;
-  int min_pairs = 1;                // fewer pairs than this: fallback path
+  int min_pairs = 1;  // fewer pairs than this: fallback path
   bool refine_zoomout = true;
-  int zoomout_start_k = 30;         // ZoomOut of C2 from this size up to basis.k
+  int zoomout_start_k = 30;  // ZoomOut of C2 from this size up to basis.k
   int zoomout_step = 5;
-  bool restrict_to_parts = true;    // ConvertMap searches parts in their partner part
-  int num_threads = 2;              // stages run concurrently where independent
+  bool restrict_to_parts = true;  // ConvertMap searches parts in their partner part
+  int num_threads = 2;            // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
 };
@@ -98,31 +100,64 @@ struct StageTime {
 };
 
 struct SymmetryResult {
-  std::vector<int> vertex_map;        // #V (input numbering): T[v]
-  Eigen::MatrixXd C1, C2;             // k x k (C2 after refinement if enabled)
-  InvariantSet invariant_set;         // vertex ids in the input numbering
-  SymmetricPairs pairs;               // P1 (input numbering)
-  std::vector<ElectorGroup> electors; // P_V (input numbering)
-  std::vector<VotedPair> voted_pairs; // P2 (input numbering)
-  std::vector<RegionPair> regions;    // reliable parts (cleaned-mesh numbering)
+  std::vector<int> vertex_map;         // #V (input numbering): T[v]
+  Eigen::MatrixXd C1, C2;              // k x k (C2 after refinement if enabled)
+  InvariantSet invariant_set;          // vertex ids in the input numbering
+  SymmetricPairs pairs;                // P1 (input numbering)
+  std::vector<ElectorGroup> electors;  // P_V (input numbering)
+  std::vector<VotedPair> voted_pairs;  // P2 (input numbering)
+  std::vector<RegionPair> regions;     // reliable parts (cleaned-mesh numbering)
   double eps_sdf = 0;
-  double max_geodesic_distance = 0;   // input units
-  std::string path;                   // "pairs" or "fallback"
-  int hypothesis = 0;                 // which hypothesis won (0 = the paper's union)
+  double max_geodesic_distance = 0;  // input units
+  std::string path;                  // "pairs" or "fallback"
+  int hypothesis = 0;                // which hypothesis won (0 = the paper's union)
   std::vector<double> hypothesis_scores;
-  double objective = 0;               // Eq. 6 at C2 (before refinement)
+  double objective = 0;  // Eq. 6 at C2 (before refinement)
   double orthogonality_error = 0;
-  double involution_rate = 0;         // fraction of v with d(T(T(v)), v) < 0.02 D
-  double distortion = 0;              // mean |d(s, T t) - d(T s, t)| / D over AGD sources
-  double confidence = 0;              // in [0, 1]; below 0.5: do not trust the map
+  double involution_rate = 0;  // fraction of v with d(T(T(v)), v) < 0.02 D
+  double distortion = 0;       // mean |d(s, T t) - d(T s, t)| / D over AGD sources
+  double confidence = 0;       // in [0, 1]; below 0.5: do not trust the map
   bool reliable = false;
-  std::vector<std::string> repairs;   // what CleanMesh did
+  std::vector<std::string> repairs;  // what CleanMesh did
   std::vector<StageTime> timings;
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
 };
 
+// The per-shape data every later stage reads: the cleaned mesh scaled to unit
+// area, its eigenbasis, HKS, WKS, AGD (with the per-source distances), SDF and a
+// factorised heat-method solver. Computing it is most of the work; runs that
+// differ only in the later stages' options (solvers, weights, voting on or off)
+// can share one PreparedShape.
+struct PreparedShape {
+  PreparedShape();
+  ~PreparedShape();
+  PreparedShape(PreparedShape&&) noexcept;
+  PreparedShape& operator=(PreparedShape&&) noexcept;
+
+  CleanedMesh cleaned;  // input numbering <-> work numbering
+  Eigen::MatrixXd V;    // #V x 3, centred, unit area
+  Eigen::MatrixXi F;    // #F x 3
+  double scale = 1;     // V = (cleaned V - centroid) * scale
+  Eigenbasis basis;
+  Eigen::MatrixXd hks, wks;  // #V x 10, #V x 100
+  AgdResult agd;
+  Eigen::VectorXd sdf;               // #V, in [0, 1]
+  double max_geodesic_distance = 0;  // unit-area units
+  std::unique_ptr<HeatGeodesics> heat;
+  std::vector<StageTime> timings;
+  int input_vertices = 0;
+};
+
+// The first stages of DetectSymmetry (prepare, basis, descriptors).
 // \throw pcofm::Error("mesh", problem) if the mesh cannot be cleaned into a usable
 // surface, pcofm::Error(option, problem) for bad options.
+PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& options = {});
+
+// The rest of Algorithm 1 on a prepared shape. Only options of the later stages
+// are read (basis, descriptor and clean-up options were used by PrepareShape).
+SymmetryResult DetectSymmetry(const PreparedShape& shape, const DetectOptions& options = {});
+
+// PrepareShape + DetectSymmetry.
 SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& options = {});
 
 }  // namespace pcofm
