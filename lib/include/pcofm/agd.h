@@ -21,10 +21,10 @@ struct AgdOptions {
 };
 
 struct AgdResult {
-  Eigen::VectorXd agd;               // #V
-  std::vector<int> sources;          // the farthest-point samples used
-  Eigen::MatrixXf source_distances;  // #V x sources.size(), distance from each sample
-  double max_geodesic_distance = 0;  // max over source_distances: the diameter estimate
+  Eigen::VectorXd agd;              // #V
+  std::vector<int> sources;         // the farthest-point samples used
+  Eigen::MatrixXf source_distances; // #V x sources.size(), distance from each sample
+  double max_geodesic_distance = 0; // max over source_distances: the diameter estimate
 };
 
 // V: #V x 3, F: #F x 3.

@@ -23,16 +23,16 @@ enum class LaplacianNormalization {
 };
 
 enum class ShiftInvertSolver {
-  kCholmod,         // CHOLMOD supernodal Cholesky of W - sigma B
+  kCholmod,      // CHOLMOD supernodal Cholesky of W - sigma B
   kSimplicialLDLT,  // Eigen::SimplicialLDLT
-  kSparseLU,        // Spectra's default SymShiftInvert (Eigen::SparseLU), the reference
+  kSparseLU,     // Spectra's default SymShiftInvert (Eigen::SparseLU), the reference
 };
 
 struct EigenbasisOptions {
   int k = 100;
   LaplacianNormalization normalization = LaplacianNormalization::kLumpedMass;
   ShiftInvertSolver solver = ShiftInvertSolver::kCholmod;
-  int ncv = 0;  // Lanczos subspace size; 0 = automatic
+  int ncv = 0;             // Lanczos subspace size; 0 = automatic
   double tolerance = 1e-10;
   int max_iterations = 1000;
 };
