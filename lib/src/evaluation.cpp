@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "pcofm/atomic_file.h"
@@ -69,42 +70,54 @@ void SaveVertexMap(const std::string& path, const std::vector<int>& map) {
   });
 }
 
-MapEvaluation EvaluateSymmetryMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                  const std::vector<int>& map,
-                                  const std::vector<std::pair<int, int>>& pairs,
-                                  const EvaluationOptions& options) {
+MapEvaluator::MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                           const std::vector<std::pair<int, int>>& pairs,
+                           const EvaluationOptions& options, double area)
+    : pairs_(pairs) {
   const int n = static_cast<int>(V.rows());
+  std::vector<int> targets;
+  for (const auto& [u, v] : pairs) {
+    if (u < 0 || u >= n || v < 0 || v >= n)
+      throw Error("pairs", "vertex index out of range for a mesh of " + std::to_string(n) +
+                               " vertices");
+    targets.push_back(v);
+  }
+  eps_ = std::sqrt((area > 0 ? area : SurfaceArea(V, F)) / (20.0 * M_PI));
+  HeatGeodesicsOptions hopt;
+  hopt.intrinsic_delaunay = options.intrinsic_delaunay;
+  distance_ = HeatGeodesics(V, F, hopt).DistanceMatrix(targets);
+}
+
+MapEvaluation MapEvaluator::Evaluate(const std::vector<int>& map) const {
+  const int n = static_cast<int>(distance_.rows());
   if (static_cast<int>(map.size()) != n)
     throw Error("map", "has " + std::to_string(map.size()) + " entries for a mesh of " +
                            std::to_string(n) + " vertices");
   for (int x : map)
     if (x < 0 || x >= n) throw Error("map", "vertex index " + std::to_string(x) + " out of range");
-  std::vector<int> targets;
-  for (const auto& [u, v] : pairs) {
-    if (u < 0 || u >= n || v < 0 || v >= n)
-      throw Error("pairs",
-                  "vertex index out of range for a mesh of " + std::to_string(n) + " vertices");
-    targets.push_back(v);
-  }
   MapEvaluation ev;
-  ev.eps = std::sqrt(SurfaceArea(V, F) / (20.0 * M_PI));
-  HeatGeodesicsOptions hopt;
-  hopt.intrinsic_delaunay = options.intrinsic_delaunay;
-  const HeatGeodesics heat(V, F, hopt);
-  const Eigen::MatrixXd D = heat.DistanceMatrix(targets);  // #V x |pairs|
-  ev.errors.resize(static_cast<Eigen::Index>(pairs.size()));
+  ev.eps = eps_;
+  ev.errors.resize(static_cast<Eigen::Index>(pairs_.size()));
   int good = 0;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const double e = D(map[pairs[i].first], static_cast<Eigen::Index>(i));
+  for (size_t i = 0; i < pairs_.size(); ++i) {
+    double e = distance_(map[pairs_[i].first], static_cast<Eigen::Index>(i));
+    if (!std::isfinite(e)) e = std::numeric_limits<double>::infinity();
     ev.errors(static_cast<Eigen::Index>(i)) = e;
-    if (e < ev.eps) ++good;
+    if (e < eps_) ++good;
   }
-  if (!pairs.empty()) {
-    ev.correspondence_rate = static_cast<double>(good) / static_cast<double>(pairs.size());
-    ev.mean_error = ev.errors.mean() / ev.eps;
-    ev.max_error = ev.errors.maxCoeff() / ev.eps;
+  if (!pairs_.empty()) {
+    ev.correspondence_rate = static_cast<double>(good) / static_cast<double>(pairs_.size());
+    ev.mean_error = ev.errors.mean() / eps_;
+    ev.max_error = ev.errors.maxCoeff() / eps_;
   }
   return ev;
+}
+
+MapEvaluation EvaluateSymmetryMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                  const std::vector<int>& map,
+                                  const std::vector<std::pair<int, int>>& pairs,
+                                  const EvaluationOptions& options) {
+  return MapEvaluator(V, F, pairs, options).Evaluate(map);
 }
 
 }  // namespace pcofm

@@ -30,6 +30,10 @@ std::vector<int> LoadVertexMap(const std::string& path);
 // Writes a map in the same format, atomically. \throw pcofm::Error.
 void SaveVertexMap(const std::string& path, const std::vector<int>& map);
 
+struct EvaluationOptions {
+  bool intrinsic_delaunay = true;
+};
+
 struct MapEvaluation {
   double eps = 0;                  // sqrt(area / (20 pi)), mesh units
   double correspondence_rate = 0;  // fraction of pairs with error < eps
@@ -39,8 +43,25 @@ struct MapEvaluation {
   bool passes(double beta = 0.75) const { return correspondence_rate > beta; }
 };
 
-struct EvaluationOptions {
-  bool intrinsic_delaunay = true;
+
+// Evaluates many maps of one mesh against one set of pairs: the geodesic
+// distances from the ground-truth points are computed once, in the constructor.
+class MapEvaluator {
+ public:
+  // V: #V x 3, F: #F x 3, pairs: ground truth (u, u') in this mesh's numbering.
+  // area: the surface area that sets eps (default: the area of (V, F)).
+  // \throw pcofm::Error("pairs", problem) for indices out of range.
+  MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+               const std::vector<std::pair<int, int>>& pairs, const EvaluationOptions& options = {},
+               double area = -1);
+  // map: #V. \throw pcofm::Error("map", problem) for a wrong size or index.
+  MapEvaluation Evaluate(const std::vector<int>& map) const;
+  double eps() const { return eps_; }
+
+ private:
+  std::vector<std::pair<int, int>> pairs_;
+  Eigen::MatrixXd distance_;  // #V x |pairs|: distance from each u'
+  double eps_ = 0;
 };
 
 // V: #V x 3, F: #F x 3, map: #V, pairs: ground truth (u, u').

@@ -1,0 +1,33 @@
+// pcofm/benchmark.h - the TOSCA and SCAPE symmetry benchmarks, as files.
+//
+// Layout read (see ../shared/data/README.md of the project's benchmark data):
+//   DIR/tosca/<class><pose>.off.xz      80 meshes in 9 classes
+//   DIR/tosca/symmetry/<class>.pairs    augmented benchmark U: 200 pairs "u u'" per class
+//                                       (no gorilla: it has no undeformed pose)
+//   DIR/tosca/kim/<class>.pairs         Kim et al.'s manual symmetric points
+//   DIR/scape/mesh<nnn>.off.xz          71 meshes of one class
+//   DIR/scape/kim.pairs                 Kim et al.'s points for SCAPE
+// Within a class every pose shares the vertex numbering, so one pairs file
+// serves every pose. Shapes are listed in natural order (cat2 before cat10).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pcofm {
+
+struct BenchmarkShape {
+  std::string name;       // "cat10", "mesh007"
+  std::string shape_class;  // "cat", "scape"
+  std::string mesh_path;
+  std::string pairs_path;   // ground truth for this shape
+};
+
+// dataset: "tosca" or "scape"; ground_truth: "u" (TOSCA only) or "kim". Shapes
+// whose class has no ground-truth file are skipped (gorilla under "u").
+// \throw pcofm::Error(path, problem) if the directory or its files are missing.
+std::vector<BenchmarkShape> ListBenchmarkShapes(const std::string& data_dir,
+                                                const std::string& dataset,
+                                                const std::string& ground_truth);
+
+}  // namespace pcofm
