@@ -1,0 +1,214 @@
+// pcofm/manifolds/orthogonal_group.h - the orthogonal group O(n) as a ceres::Manifold.
+//
+// Points: n x n matrices X with X^T X = I, stored row-major (ambient size n^2).
+// Tangent space at X: {X S : S^T = -S}, dimension n(n-1)/2. A tangent vector
+// d (n(n-1)/2 entries) names the skew matrix
+//
+//   skew(d):  S(i, j) = d_m / sqrt(2),  S(j, i) = -d_m / sqrt(2),  i < j,
+//             m = index of (i, j) in the row-major strict upper triangle
+//             (m runs (0,1), (0,2), ..., (0,n-1), (1,2), ...),
+//
+// so that ||skew(d)||_F = ||d||_2: the tangent coordinates are an orthonormal
+// frame of the Frobenius (bi-invariant) metric, and gradients and step lengths
+// mean the same thing in the tangent space as in the ambient one.
+//
+//   Plus(X, d)  = X * Retract(skew(d))
+//   Minus(Y, X) = skew^{-1}( skewpart( Retract^{-1}(X^T Y) ) )
+//
+// with one of two retractions, chosen at construction:
+//   kCayley       Retract(S) = (I - S/2)^{-1} (I + S/2),  Retract^{-1}(Q) = 2 (Q - I)(Q + I)^{-1}
+//                 one LU of an n x n matrix; the default;
+//   kExponential  Retract(S) = exp(S),  Retract^{-1}(Q) = log(Q)
+//                 exp from the Hermitian eigen-decomposition of iS plus one Newton-Schulz
+//                 polish; log(Q) = 2 atan(K/2) with K = skewpart(2 (Q - I)(Q + I)^{-1}),
+//                 also through a Hermitian eigen-decomposition (for an orthogonal Q
+//                 this is the principal logarithm; off the manifold it is a smooth
+//                 extension, which is what MinusJacobian differentiates). About 5x
+//                 slower than Cayley. Plus along t*d is the geodesic, and
+//                 ||Minus(Y, X)|| the geodesic distance.
+//
+// Derivatives at d = 0 (both retractions: dRetract(0) = identity):
+//   PlusJacobian   J (n^2 x n(n-1)/2, row-major): column m is vec(X E_m),
+//                  E_m = (e_i e_j^T - e_j e_i^T) / sqrt(2);
+//   MinusJacobian  J^T: (Minus(Y, X))_m = ((X^T Y)_ij - (X^T Y)_ji) / sqrt(2) to first order;
+//   RightMultiplyByPlusJacobian: for an ambient gradient G (a row of the ambient
+//                  matrix, read as a row-major n x n matrix) the tangent gradient is
+//                  t_m = (M_ij - M_ji) / sqrt(2), M = X^T G: the skew part of X^T G,
+//                  O(n^3) per row; the n^2 x n(n-1)/2 matrix is never formed. This is
+//                  what ceres::GradientProblemSolver calls.
+//
+// Invariants:
+//  - Plus(X, d) is orthogonal whenever X is (both retractions map so(n) into SO(n));
+//    rounding drift is O(eps) per step, and chaining steps does not accumulate it
+//    beyond O(sqrt(steps) eps) in practice (tested: 1000 steps stay within 1e-12).
+//  - det(Plus(X, d)) = det(X): a retraction never leaves the connected component
+//    (det = +1 or det = -1) it starts in. The start point fixes the component: to
+//    find a map of determinant -1 (a reflection's functional map often has one),
+//    start from a point with det = -1.
+//  - Plus(X, 0) = X, Minus(X, X) = 0, Minus(Plus(X, d), X) = d for ||skew(d)||_2 < pi
+//    (exponential) or for every d (Cayley), Plus(X, Minus(Y, X)) = Y for Y in the
+//    component of X with X^T Y not having the eigenvalue -1. Minus returns false when
+//    Y cannot be reached (X^T Y has the eigenvalue -1, e.g. det(X) != det(Y)).
+//  - The behaviour for X not orthogonal is unspecified (Plus still returns X * Q).
+#pragma once
+
+#include <cmath>
+#include <complex>
+
+#include <ceres/manifold.h>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+namespace pcofm {
+
+class OrthogonalGroupManifold : public ceres::Manifold {
+ public:
+  enum class Retraction { kCayley, kExponential };
+
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  explicit OrthogonalGroupManifold(int n, Retraction retraction = Retraction::kCayley)
+      : n_(n), retraction_(retraction) {
+    CHECK_GE(n, 1) << "OrthogonalGroupManifold needs n >= 1";
+  }
+
+  int n() const { return n_; }
+  Retraction retraction() const { return retraction_; }
+  int AmbientSize() const override { return n_ * n_; }
+  int TangentSize() const override { return n_ * (n_ - 1) / 2; }
+
+  // S = skew(d) (n x n) from d (TangentSize()).
+  RowMatrix Skew(const double* d) const {
+    RowMatrix S = RowMatrix::Zero(n_, n_);
+    int m = 0;
+    for (int i = 0; i < n_; ++i) {
+      for (int j = i + 1; j < n_; ++j, ++m) {
+        S(i, j) = d[m] * kInvSqrt2;
+        S(j, i) = -d[m] * kInvSqrt2;
+      }
+    }
+    return S;
+  }
+
+  // d = skew^{-1}(skewpart(M)): d_m = (M_ij - M_ji) / sqrt(2).
+  template <typename Derived>
+  void SkewCoordinates(const Eigen::MatrixBase<Derived>& M, double* d) const {
+    int m = 0;
+    for (int i = 0; i < n_; ++i)
+      for (int j = i + 1; j < n_; ++j, ++m) d[m] = (M(i, j) - M(j, i)) * kInvSqrt2;
+  }
+
+  // Retract(S) for a skew S: an orthogonal matrix with det = +1.
+  RowMatrix Retract(const RowMatrix& S) const {
+    if (retraction_ == Retraction::kCayley) {
+      const RowMatrix I = RowMatrix::Identity(n_, n_);
+      const RowMatrix minus = I - 0.5 * S;
+      return minus.partialPivLu().solve(I + 0.5 * S);
+    }
+    // exp(S) = V diag(exp(-i mu)) V^H with iS = V diag(mu) V^H Hermitian, then one
+    // Newton-Schulz step Q (3I - Q^T Q) / 2, which takes the O(n eps) orthogonality
+    // error of the computed eigenvectors down to O(eps).
+    RowMatrix Q =
+        HermitianFunction(S, [](double mu) { return std::exp(std::complex<double>(0.0, -mu)); });
+    const RowMatrix QtQ = Q.transpose() * Q;
+    return 0.5 * Q * (3.0 * RowMatrix::Identity(n_, n_) - QtQ);
+  }
+
+  // f(S) for a real skew S and f with f(conj z) = conj f(z), through the eigenvalues -i mu
+  // of S: V diag(f(mu)) V^H with iS = V diag(mu) V^H.
+  template <typename F>
+  RowMatrix HermitianFunction(const RowMatrix& S, F f) const {
+    using Complex = std::complex<double>;
+    const Eigen::MatrixXcd H = Complex(0.0, 1.0) * S.cast<Complex>();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> eig(H);
+    const Eigen::MatrixXcd& V = eig.eigenvectors();
+    Eigen::VectorXcd values(n_);
+    for (int i = 0; i < n_; ++i) values(i) = f(eig.eigenvalues()(i));
+    return (V * values.asDiagonal() * V.adjoint()).real();
+  }
+
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    Eigen::Map<const RowMatrix> X(x, n_, n_);
+    Eigen::Map<RowMatrix> Y(x_plus_delta, n_, n_);
+    const RowMatrix S = Skew(delta);
+    if (retraction_ == Retraction::kCayley) {
+      // X (I - S/2)^{-1} (I + S/2) = 2 X (I - S/2)^{-1} - X, and Z = X (I - S/2)^{-1}
+      // solves (I - S/2)^T Z^T = X^T, i.e. (I + S/2) Z^T = X^T: one LU, one solve.
+      const RowMatrix plus = RowMatrix::Identity(n_, n_) + 0.5 * S;
+      const RowMatrix Zt = plus.partialPivLu().solve(X.transpose());
+      Y = 2.0 * Zt.transpose() - X;
+    } else {
+      Y = X * Retract(S);
+    }
+    return Y.allFinite();
+  }
+
+  bool PlusJacobian(const double* x, double* jacobian) const override {
+    Eigen::Map<const RowMatrix> X(x, n_, n_);
+    Eigen::Map<RowMatrix> J(jacobian, AmbientSize(), TangentSize());
+    J.setZero();
+    int m = 0;
+    for (int i = 0; i < n_; ++i) {
+      for (int j = i + 1; j < n_; ++j, ++m) {
+        // d(X S)(a, b) / d d_m = (X(a, i) [b == j] - X(a, j) [b == i]) / sqrt(2)
+        for (int a = 0; a < n_; ++a) {
+          J(a * n_ + j, m) += X(a, i) * kInvSqrt2;
+          J(a * n_ + i, m) -= X(a, j) * kInvSqrt2;
+        }
+      }
+    }
+    return true;
+  }
+
+  bool RightMultiplyByPlusJacobian(const double* x, const int num_rows,
+                                   const double* ambient_matrix,
+                                   double* tangent_matrix) const override {
+    Eigen::Map<const RowMatrix> X(x, n_, n_);
+    const int ambient = AmbientSize(), tangent = TangentSize();
+    RowMatrix M(n_, n_);
+    for (int r = 0; r < num_rows; ++r) {
+      Eigen::Map<const RowMatrix> G(ambient_matrix + static_cast<std::ptrdiff_t>(r) * ambient, n_,
+                                    n_);
+      M.noalias() = X.transpose() * G;
+      SkewCoordinates(M, tangent_matrix + static_cast<std::ptrdiff_t>(r) * tangent);
+    }
+    return true;
+  }
+
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    Eigen::Map<const RowMatrix> X(x, n_, n_);
+    Eigen::Map<const RowMatrix> Y(y, n_, n_);
+    const RowMatrix Q = X.transpose() * Y;
+    // K = 2 (Q - I)(Q + I)^{-1}, i.e. K^T solves (Q + I)^T K^T = 2 (Q - I)^T.
+    const RowMatrix I = RowMatrix::Identity(n_, n_);
+    Eigen::PartialPivLU<RowMatrix> lu((Q + I).transpose());
+    if (!(lu.rcond() > 1e-12)) return false;  // Q has (nearly) the eigenvalue -1
+    RowMatrix S = (2.0 * lu.solve((Q - I).transpose())).transpose();
+    if (retraction_ == Retraction::kExponential) {
+      // log(Q) = 2 atan(K / 2): an eigenvalue -i k of K belongs to the eigenvalue
+      // (1 - ik/2) / (1 + ik/2) = exp(-2i atan(k/2)) of Q.
+      const RowMatrix K = 0.5 * (S - S.transpose());
+      S = HermitianFunction(
+          K, [](double k) { return std::complex<double>(0.0, -2.0 * std::atan(0.5 * k)); });
+    }
+    if (!S.allFinite()) return false;
+    SkewCoordinates(S, y_minus_x);
+    return true;
+  }
+
+  bool MinusJacobian(const double* x, double* jacobian) const override {
+    const int ambient = AmbientSize(), tangent = TangentSize();
+    RowMatrix J(ambient, tangent);
+    PlusJacobian(x, J.data());
+    Eigen::Map<RowMatrix>(jacobian, tangent, ambient) = J.transpose();
+    return true;
+  }
+
+ private:
+  static constexpr double kInvSqrt2 = 0.70710678118654752440;
+  int n_;
+  Retraction retraction_;
+};
+
+}  // namespace pcofm
