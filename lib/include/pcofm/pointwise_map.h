@@ -1,0 +1,88 @@
+// pcofm/pointwise_map.h - functional map <-> pointwise map.
+//
+// Convention (as in functional_map.h): C (k x k) maps coefficients of f to those of
+// g = f o T^{-1}, in bases Phi_M (source, #V_M x k) and Phi_N (target, #V_N x k)
+// orthonormal in diag(w): Phi^T diag(w) Phi = I. For a self-map M = N.
+//
+// Functional -> pointwise: row y of Phi_M C^T is close to row T(y) of Phi_N, so
+//   T(y) = argmin_z || Phi_N(z, :) - (Phi_M C^T)(y, :) ||_2,
+// an exact nearest-neighbour search in R^k (only the first k = C.rows() columns of
+// the bases are used). With search groups, the vertices y of group g are matched
+// only to the candidates of g (e.g. "vertices of part P map into part P'").
+//
+// Pointwise -> functional: for a vertex map T (T[y] = image of y, #V_M entries)
+//   C = Phi_N^T diag(w_N) P Phi_M,   P(T(y), y) = 1   (#V_N x #V_M),
+// i.e. C(i, j) = sum_y w_N(T(y)) Phi_N(T(y), i) Phi_M(y, j). For a bijection this
+// is P(x, T^{-1}(x)) = 1, the exact functional map of f -> f o T^{-1} projected
+// onto the bases; for an involution P(x, T(x)) = 1.
+//
+// Nearest-neighbour methods (all exact; they differ only in speed):
+//   kBruteForce      blocked ||q||^2 + ||p||^2 - 2 q.p with matrix products;
+//   kKdTree          nanoflann kd-tree on all k dimensions;
+//   kKdTreeReranked  kd-tree on the first `kdtree_dims` dimensions: take the
+//                    `rerank_candidates` nearest there, re-rank them by their full
+//                    distance D, and, unless the last candidate's partial distance
+//                    already exceeds D (then no other point can be closer, since a
+//                    partial distance never exceeds the full one), finish with a
+//                    radius-D search in the partial dimensions. Exact, like the others.
+// Ties are broken towards the smaller index only by the brute-force method; the
+// kd-tree methods return one of the tied points.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pcofm {
+
+enum class NearestNeighborMethod { kBruteForce, kKdTree, kKdTreeReranked };
+
+struct PointwiseMapOptions {
+  NearestNeighborMethod method = NearestNeighborMethod::kKdTree;
+  int kdtree_dims = 16;        // kKdTreeReranked: dimensions in the tree (<= k)
+  int rerank_candidates = 16;  // kKdTreeReranked: neighbours re-ranked by full distance
+  int leaf_size = 16;          // kd-tree leaf size
+  int num_threads = 0;         // query threads; 0 = std::thread::hardware_concurrency()
+};
+
+// For each row of `queries` (m x d) the index of the nearest row of `points` (n x d,
+// n >= 1); if `distances` is non-null it receives the m Euclidean distances.
+// \throw pcofm::Error("points"/"queries", problem) on empty or mismatched inputs.
+std::vector<int> NearestRows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& queries,
+                             const PointwiseMapOptions& options = {},
+                             Eigen::VectorXd* distances = nullptr);
+
+// A restriction of the search: vertices `sources` map only into `targets`.
+struct SearchGroup {
+  std::vector<int> sources;  // vertex indices on the source mesh
+  std::vector<int> targets;  // candidate vertex indices on the target mesh (non-empty)
+};
+
+// T (#V_M entries) for C (k x k), source_basis (#V_M x >= k), target_basis (#V_N x >= k).
+std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C,
+                                       const Eigen::MatrixXd& source_basis,
+                                       const Eigen::MatrixXd& target_basis,
+                                       const PointwiseMapOptions& options = {});
+// Self-map: source = target = basis.
+std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C, const Eigen::MatrixXd& basis,
+                                       const PointwiseMapOptions& options = {});
+// Self-map with the search restricted per group. Vertices in no group are searched
+// among all vertices if `unrestricted_rest`, else get -1. A vertex in several groups
+// takes the last. \throw pcofm::Error("groups", problem) on out-of-range indices or
+// an empty candidate set.
+std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C, const Eigen::MatrixXd& basis,
+                                       const std::vector<SearchGroup>& groups,
+                                       bool unrestricted_rest = true,
+                                       const PointwiseMapOptions& options = {});
+
+// C (k x k, k = source_basis.cols() unless k > 0 is given) from T (#V_M entries in
+// [0, #V_N)), target_weights: #V_N. \throw pcofm::Error("map", problem).
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& T,
+                                      const Eigen::MatrixXd& source_basis,
+                                      const Eigen::MatrixXd& target_basis,
+                                      const Eigen::VectorXd& target_weights, int k = 0);
+// Self-map.
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& T, const Eigen::MatrixXd& basis,
+                                      const Eigen::VectorXd& weights, int k = 0);
+
+}  // namespace pcofm
