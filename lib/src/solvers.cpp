@@ -314,6 +314,19 @@ Eigen::MatrixXd RowSolve(const QuadraticForm& q) {
   return C;
 }
 
+RunInfo LeastSquares(const FunctionalMapProblem& problem, const SolverOptions& options) {
+  RunInfo run;
+  run.C = RowSolve(problem.quadratic_part());
+  if (problem.IsQuadraticForm()) {
+    run.termination = "direct solve";
+    run.converged = true;
+    return run;
+  }
+  run = CeresLbfgs(Objective{&problem, false}, run.C, options, /*on_manifold=*/false);
+  run.termination = "l-bfgs: " + run.termination;
+  return run;
+}
+
 void CheckOptions(const SolverOptions& o) {
   auto bad = [](const std::string& name, const std::string& problem) {
     throw Error(name, problem);
@@ -413,9 +426,7 @@ SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& 
       run = WenYin(f, C0, o, t0);
       break;
     case SolverType::kLeastSquares:
-      run.C = SolveLeastSquares(problem, o, &run.iterations);
-      run.termination = problem.IsQuadraticForm() ? "direct solve" : "least squares (l-bfgs)";
-      run.converged = true;
+      run = LeastSquares(problem, o);
       break;
     case SolverType::kIterativeRefinement: {
       const Eigenbasis& basis = NeedBasis(o, k, "ir");
