@@ -14,7 +14,8 @@ file(GLOB PCOFM_TESTS CONFIGURE_DEPENDS
 foreach(src ${PCOFM_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE pcofm_test_support GTest::gtest_main GTest::gmock pcofm_warnings)
+  target_link_libraries(${name} PRIVATE pcofm_test_support GTest::gtest_main GTest::gmock pcofm_warnings
+                        nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     PCOFM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     PCOFM_CLI="$<TARGET_FILE:pcofm_cli>")

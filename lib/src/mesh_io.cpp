@@ -329,16 +329,17 @@ Mesh ReadMesh(const std::string& bytes, const std::string& name, const LoadOptio
               Eigen::MatrixXd* vertex_colors) {
   std::string_view data(bytes);
   std::string decompressed;
+  constexpr const char* kSpace = " \t\r\n\f\v";
+  if (data.find_first_not_of(kSpace) == std::string_view::npos) throw Error(name, "empty file");
   if (internal::IsXz(data)) {
     decompressed = internal::DecompressXz(data, name, options.max_bytes);
     data = decompressed;
-  } else if (EndsWith(Lower(name), ".xz") && !data.empty()) {
+  } else if (EndsWith(Lower(name), ".xz")) {
     throw Error(name, "not valid xz data");
   } else if (data.size() >= 2 && data[0] == '\x1f' && data[1] == '\x8b') {
     throw Error(name, "gzip-compressed data is not supported (decompress it, or use xz)");
   }
-  if (data.find_first_not_of(" \t\r\n\f\v") == std::string_view::npos)
-    throw Error(name, "empty file");
+  if (data.find_first_not_of(kSpace) == std::string_view::npos) throw Error(name, "empty file");
   MeshFormat format = options.format;
   if (format == MeshFormat::kAuto) format = FormatFromPath(name);
   if (format == MeshFormat::kAuto) format = SniffFormat(data);

@@ -137,7 +137,8 @@ Mesh ReadAsciiStl(std::string_view data, MeshBuilder& b, Eigen::MatrixXd* colors
         b.FailAt(cur.line(), "expected 'vertex' or 'endloop', got " + Quote(t));
       const int vline = cur.line();
       const double x = number(), y = number(), z = number();
-      b.Corner(weld.Add(x, y, z, vline), b.num_vertices());
+      const std::int64_t idx = weld.Add(x, y, z, vline);
+      b.Corner(idx, b.num_vertices());
     }
     b.EndFace();
     expect("endfacet");

@@ -394,8 +394,7 @@ std::vector<Tri> CoreFaces(const Eigen::MatrixXi& F, const FaceClasses& fc) {
   std::vector<Tri> T;
   T.reserve(fc.cls.size());
   for (size_t f = 0; f < fc.cls.size(); ++f)
-    if (fc.cls[f] == FaceClass::kGood || fc.cls[f] == FaceClass::kZeroArea)
-      T.push_back(Row(F, static_cast<Eigen::Index>(f)));
+    if (fc.cls[f] == FaceClass::kGood) T.push_back(Row(F, static_cast<Eigen::Index>(f)));
   return T;
 }
 
@@ -584,14 +583,51 @@ CleanedMesh CleanMesh(const Mesh& mesh, const std::string& name, const CleanOpti
                 Plural(topo.num_nonmanifold_edges, "non-manifold edge", "non-manifold edges") +
                     " (more than two faces on one edge), which clean-up cannot repair");
 
-  // 2. Components.
-  std::vector<char> dropped_by_component(nv, 0);
+  // 2. Non-manifold vertices: every fan after the first gets a copy of the vertex.
+  // Vertices are numbered 0..nv-1 (the input's) and nv.. (copies); source maps back.
+  std::vector<int> source(nv);
+  std::iota(source.begin(), source.end(), 0);
+  Eigen::MatrixXd Vx;  // V with the copies appended, if any
+  if (options.split_nonmanifold_vertices && topo.num_nonmanifold_vertices > 0) {
+    std::vector<int> fan_vertex(3 * T.size(), -1);
+    std::vector<char> taken(nv, 0);
+    std::vector<Tri> split = T;
+    for (size_t c = 0; c < 3 * T.size(); ++c) {
+      const int v = T[c / 3][c % 3];
+      const int r = topo.corner_fan[c];
+      if (fan_vertex[r] < 0) {
+        if (!taken[v]) {
+          taken[v] = 1;
+          fan_vertex[r] = v;
+        } else {
+          fan_vertex[r] = static_cast<int>(source.size());
+          source.push_back(v);
+        }
+      }
+      split[c / 3][c % 3] = fan_vertex[r];
+    }
+    const int copies = static_cast<int>(source.size()) - nv;
+    out.repairs.push_back(
+        "split " +
+        Plural(topo.num_nonmanifold_vertices, "non-manifold vertex", "non-manifold vertices") +
+        " (" + Plural(copies, "copy", "copies") + " added)");
+    T.swap(split);
+    Vx.resize(static_cast<Eigen::Index>(source.size()), 3);
+    for (size_t v = 0; v < source.size(); ++v)
+      Vx.row(static_cast<Eigen::Index>(v)) = V.row(source[v]);
+    topo = Analyze(Vx, static_cast<int>(source.size()), T);
+  }
+  const Eigen::MatrixXd& VV = Vx.rows() > 0 ? Vx : V;
+  const int nvx = static_cast<int>(source.size());
+
+  // 3. Components.
+  std::vector<char> dropped_by_component(nvx, 0);
   if (options.keep_largest_component && topo.num_components > 1) {
     const int largest =
         static_cast<int>(std::max_element(topo.component_area.begin(), topo.component_area.end()) -
                          topo.component_area.begin());
     int dropped_vertices = 0;
-    for (int v = 0; v < nv; ++v)
+    for (int v = 0; v < nvx; ++v)
       if (topo.component[v] >= 0 && topo.component[v] != largest) {
         dropped_by_component[v] = 1;
         ++dropped_vertices;
@@ -605,37 +641,10 @@ CleanedMesh CleanMesh(const Mesh& mesh, const std::string& name, const CleanOpti
         Plural(topo.num_components - 1, "component", "components") + " with " +
         Plural(dropped_vertices, "vertex", "vertices") + ", " +
         Percent(topo.area > 0 ? dropped_area / topo.area : 0.0) + " of the area)");
-    topo = Analyze(V, nv, T);
+    topo = Analyze(VV, nvx, T);
   }
 
-  // 3. Non-manifold vertices: every fan after the first gets a copy.
-  std::vector<int> copy_of;  // source vertex of each copy, numbered nv, nv + 1, ...
-  if (options.split_nonmanifold_vertices && topo.num_nonmanifold_vertices > 0) {
-    std::vector<int> fan_vertex(3 * T.size(), -1);
-    std::vector<char> taken(nv, 0);
-    std::vector<Tri> split = T;
-    for (size_t c = 0; c < 3 * T.size(); ++c) {
-      const int v = T[c / 3][c % 3];
-      const int r = topo.corner_fan[c];
-      if (fan_vertex[r] < 0) {
-        if (!taken[v]) {
-          taken[v] = 1;
-          fan_vertex[r] = v;
-        } else {
-          fan_vertex[r] = nv + static_cast<int>(copy_of.size());
-          copy_of.push_back(v);
-        }
-      }
-      split[c / 3][c % 3] = fan_vertex[r];
-    }
-    out.repairs.push_back(
-        "split " +
-        Plural(topo.num_nonmanifold_vertices, "non-manifold vertex", "non-manifold vertices") +
-        " (" + Plural(static_cast<long long>(copy_of.size()), "copy", "copies") + " added)");
-    T.swap(split);
-  }
-
-  // 4. Orientation (T's faces are still in the order topo was computed for).
+  // 4. Orientation (topo describes T as it is now).
   if (options.orient_faces) {
     for (size_t f = 0; f < T.size(); ++f)
       if (topo.flip[f]) std::swap(T[f][1], T[f][2]);
@@ -648,33 +657,27 @@ CleanedMesh CleanMesh(const Mesh& mesh, const std::string& name, const CleanOpti
           " to face outwards");
   }
 
-  // 5. Vertices.
-  std::vector<char> used(nv + copy_of.size(), 0), used_in_input(nv, 0);
+  // 5. Vertices: kept ones in order, input vertices before copies.
+  std::vector<char> used(nvx, 0), used_in_input(nv, 0);
   for (const Tri& t : T)
     for (int v : t) used[v] = 1;
   for (int f = 0; f < nf; ++f)
     for (int j = 0; j < 3; ++j) used_in_input[F(f, j)] = 1;
   out.old_to_new.assign(nv, -1);
+  std::vector<int> remap(nvx, -1);
   int isolated = 0, orphaned = 0;
-  for (int v = 0; v < nv; ++v) {
+  for (int v = 0; v < nvx; ++v) {
     bool keep = used[v] != 0;
-    if (!keep && !dropped_by_component[v]) {
-      if (options.remove_isolated_vertices) {
+    if (!keep && !dropped_by_component[v] && v < nv) {
+      if (options.remove_isolated_vertices)
         ++(used_in_input[v] ? orphaned : isolated);
-      } else {
+      else
         keep = true;
-      }
     }
-    if (keep) {
-      out.old_to_new[v] = static_cast<int>(out.new_to_old.size());
-      out.new_to_old.push_back(v);
-    }
-  }
-  std::vector<int> remap(nv + copy_of.size(), -1);
-  for (int v = 0; v < nv; ++v) remap[v] = out.old_to_new[v];
-  for (size_t k = 0; k < copy_of.size(); ++k) {
-    remap[nv + k] = static_cast<int>(out.new_to_old.size());
-    out.new_to_old.push_back(copy_of[k]);
+    if (!keep) continue;
+    remap[v] = static_cast<int>(out.new_to_old.size());
+    out.new_to_old.push_back(source[v]);
+    if (out.old_to_new[source[v]] < 0) out.old_to_new[source[v]] = remap[v];
   }
   if (isolated > 0)
     out.repairs.push_back("removed " + Plural(isolated, "isolated vertex", "isolated vertices"));

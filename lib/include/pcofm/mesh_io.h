@@ -15,7 +15,8 @@
 //        binary variant "OFF BINARY".
 //   OBJ  v and f statements; corners "i", "i/t", "i//n", "i/t/n"; negative
 //        (relative) indices; "\" line continuation; other statements ignored.
-//        Faces may only refer to vertices defined above them.
+//        Faces may only refer to vertices defined above them. OBJ has no
+//        counts, so a file cut at the end of a line reads as the mesh so far.
 //   PLY  any elements and properties; the vertex element needs x, y, z; faces are
 //        the list property vertex_indices (or vertex_index) of element "face";
 //        all PLY scalar types as list counts and values.

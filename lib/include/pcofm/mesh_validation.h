@@ -15,9 +15,9 @@
 // face has the same three vertices, in any order or orientation. The topological
 // statistics (edges, area, components, boundary loops, Euler characteristic,
 // manifoldness, orientation) are computed over the faces CleanMesh keeps before
-// it selects a component: faces with valid indices and three distinct corners,
-// the first copy of each duplicate. So a duplicated face is reported once, as a
-// duplicate, and not also as three non-manifold edges.
+// it selects a component: faces with valid indices, three distinct corners and
+// non-zero area, the first copy of each duplicate. So a duplicated face is
+// reported once, as a duplicate, and not also as three non-manifold edges.
 //   - An edge is non-manifold if more than two faces share it; a vertex is
 //     non-manifold if its faces form more than one fan (faces around a vertex
 //     linked through shared edges), as at the tip of two cones.
@@ -97,7 +97,8 @@ struct CleanOptions {
   // dropped from the cleaned mesh; new_to_old/old_to_new record it.
   bool keep_largest_component = true;
   // Give each extra fan of a non-manifold vertex its own copy of the vertex
-  // (appended after the others), so every vertex is manifold.
+  // (appended after the others), so every vertex is manifold. Done before the
+  // component selection, so two bodies touching at a vertex are two components.
   bool split_nonmanifold_vertices = true;
   // Turn faces so that each patch of faces linked by edges is consistently
   // oriented (the minority of each patch is turned), then turn every closed
@@ -109,13 +110,16 @@ struct CleanOptions {
 struct CleanedMesh {
   Mesh mesh;
   std::vector<int> new_to_old;  // #V(clean): index in the input mesh
-  std::vector<int> old_to_new;  // #V(input): index in the cleaned mesh (the first copy of a
-                                // split vertex), -1 if dropped
+  std::vector<int> old_to_new;  // #V(input): index in the cleaned mesh (for a split vertex,
+                                // its first kept copy), -1 if dropped
   std::vector<std::string>
       repairs;  // one sentence per repair made, e.g. "removed 1328 isolated vertices"
 };
 
-// Kept vertices stay in their input order; F keeps the order of the kept faces.
+// The steps, in order: remove degenerate and duplicate faces; fail on non-manifold
+// edges; split non-manifold vertices; keep the largest component; orient faces;
+// remove the vertices no face uses. Kept vertices stay in their input order
+// (copies of split vertices at the end); F keeps the order of the kept faces.
 // \throw pcofm::Error(name, problem) if the mesh has an error CleanMesh cannot fix
 //        (non-finite coordinates, indices out of range, non-manifold edges that
 //        are not duplicates) or if fewer than 4 vertices or no face would remain.

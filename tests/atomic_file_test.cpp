@@ -1,0 +1,134 @@
+#include "pcofm/atomic_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "pcofm/error.h"
+#include "support/mesh_fixtures.h"
+#include "support/testing.h"
+
+namespace pcofm {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::TempDir;
+
+int CountFiles(const std::string& dir) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    (void)e;
+    ++n;
+  }
+  return n;
+}
+
+TEST(WriteFileAtomically, WritesAndReplaces) {
+  TempDir dir;
+  const std::string path = dir.File("out.txt");
+  WriteFileAtomically(path, [](std::ostream& os) { os << "first"; });
+  EXPECT_EQ(ReadFileToString(path), "first");
+  ::chmod(path.c_str(), 0600);
+  std::string big(300000, 'x');  // larger than the stream buffer
+  big[12345] = '\0';
+  WriteFileAtomically(
+      path, [&](std::ostream& os) { os << big; }, true);
+  EXPECT_EQ(ReadFileToString(path), big);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u) << "an existing file's permissions are kept";
+  EXPECT_EQ(CountFiles(dir.path()), 1);
+}
+
+TEST(WriteFileAtomically, FailureLeavesTheOldFileAndNoTemporary) {
+  TempDir dir;
+  const std::string path = dir.File("out.txt");
+  WriteFileAtomically(path, [](std::ostream& os) { os << "old"; });
+  try {
+    WriteFileAtomically(path, [](std::ostream& os) {
+      os << std::string(200000, 'y');
+      throw std::runtime_error("disk on fire");
+    });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), path);
+    EXPECT_EQ(e.problem(), "writing failed: disk on fire");
+  }
+  try {
+    WriteFileAtomically(path, [](std::ostream&) { throw Error("mesh", "bad mesh"); });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "mesh: bad mesh");  // passed on as it is
+  }
+  try {
+    WriteFileAtomically(path, [](std::ostream& os) { os.setstate(std::ios::badbit); });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.problem(), "writing failed");
+  }
+  EXPECT_EQ(ReadFileToString(path), "old");
+  EXPECT_EQ(CountFiles(dir.path()), 1);
+}
+
+TEST(WriteFileAtomically, BadTargets) {
+  TempDir dir;
+  try {
+    WriteFileAtomically(dir.File("missing/out.txt"), [](std::ostream& os) { os << "x"; });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), dir.File("missing/out.txt"));
+    EXPECT_EQ(e.problem(), "directory '" + dir.File("missing") + "' does not exist");
+  }
+  testing::WriteFile(dir.File("file"), "x");
+  try {
+    WriteFileAtomically(dir.File("file/out.txt"), [](std::ostream& os) { os << "x"; });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.problem(), HasSubstr("is not a directory"));
+  }
+  try {
+    WriteFileAtomically(dir.path(), [](std::ostream& os) { os << "x"; });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.problem(), "is a directory");
+  }
+  EXPECT_THROW(WriteFileAtomically("", [](std::ostream&) {}), Error);
+  EXPECT_EQ(CountFiles(dir.path()), 1);
+  // A relative path writes into the current directory.
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  WriteFileAtomically("relative.txt", [](std::ostream& os) { os << "here"; });
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(ReadFileToString(dir.File("relative.txt")), "here");
+}
+
+TEST(ReadFileToString, Errors) {
+  TempDir dir;
+  try {
+    ReadFileToString(dir.File("nope"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.File("nope") + ": no such file");
+  }
+  try {
+    ReadFileToString(dir.path());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.problem(), "is a directory");
+  }
+  testing::WriteFile(dir.File("ten"), "0123456789");
+  EXPECT_EQ(ReadFileToString(dir.File("ten"), 10), "0123456789");
+  try {
+    ReadFileToString(dir.File("ten"), 9);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.problem(), "larger than 9 bytes");
+  }
+}
+
+}  // namespace
+}  // namespace pcofm
