@@ -249,6 +249,7 @@ const std::vector<Field>& Fields() {
     // Beyond the paper.
     f.push_back(IntField("num_hypotheses", "invariant-set involutions tried (1: the paper)",
                          M(num_hypotheses)));
+    f.push_back(IntField("hypothesis_k", "basis size used to score hypotheses", M(hypothesis_k)));
     f.push_back(
         BoolField("use_fallback", "sign-pattern start when no pair is found", M(use_fallback)));
     f.push_back(IntField("min_pairs", "fewer symmetric pairs: fallback", M(min_pairs)));
@@ -257,6 +258,7 @@ const std::vector<Field>& Fields() {
         IntField("zoomout_start_k", "ZoomOut starts from this leading block", M(zoomout_start_k)));
     f.push_back(
         IntField("zoomout_step", "basis functions added per ZoomOut step", M(zoomout_step)));
+    f.push_back(IntField("zoomout_samples", "vertices ZoomOut works on", M(zoomout_samples)));
     f.push_back(BoolField("restrict_to_parts", "ConvertMap searches parts in their partner part",
                           M(restrict_to_parts)));
     f.push_back(IntField("num_threads", "threads for independent stages", M(num_threads)));

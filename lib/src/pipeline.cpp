@@ -289,7 +289,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   clock.End("extract_invariant_set");
 
   // --- 1.2 EstablishPairs.
-  const std::vector<int>& pts = vset.points;
+  const std::vector<int> pts = vset.points;
   const int np = static_cast<int>(pts.size());
   const Eigen::MatrixXd dpts = heat->DistanceMatrix(pts);  // #V x np
   Eigen::MatrixXd G(np, np);
@@ -339,26 +339,35 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   clock.End("build_constraints");
 
   const std::vector<int>& S = ctx.agd.sources;
-  for (auto& h : hyps) {
-    const FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns);
-    h.C1 = OptimizeMap(problem, solver).C;
-    if (hyps.size() > 1)
-      h.score = SourceDistortion(ctx.agd, MapSources(h.C1, ctx.basis.eigenvectors, S), D);
-    else
-      h.score = 0;
-    result.hypothesis_scores.push_back(h.score);
+  // Several hypotheses: each is solved on the leading block of the basis
+  // (cheap) and scored by the distortion of the map it induces on the AGD
+  // sources; the winner alone is solved at full size.
+  if (hyps.size() > 1) {
+    const int kh = std::min(k, std::max(2, o.hypothesis_k));
+    for (auto& h : hyps) {
+      const FunctionalMapProblem problem =
+          MakeProblem(ctx, o, descriptors, h.region_columns).Truncated(kh);
+      const Eigen::MatrixXd C = OptimizeMap(problem, solver).C;
+      h.score = SourceDistortion(ctx.agd, MapSources(C, ctx.basis.eigenvectors, S), D);
+      result.hypothesis_scores.push_back(h.score);
+    }
+    clock.End("score_hypotheses");
   }
-  clock.End("optimize_c1");
+  if (!hyps.empty()) {
+    auto best = std::min_element(hyps.begin(), hyps.end(),
+                                 [](const Hypothesis& a, const Hypothesis& b) { return a.score < b.score; });
+    result.hypothesis = static_cast<int>(best - hyps.begin());
+    std::iter_swap(hyps.begin(), best);
+    hyps.resize(1);
+    hyps[0].C1 = OptimizeMap(MakeProblem(ctx, o, descriptors, hyps[0].region_columns), solver).C;
+    clock.End("optimize_c1");
+  }
 
   Eigen::MatrixXd C2;
   std::vector<RegionPair> reliable;
   if (!hyps.empty()) {
     result.path = "pairs";
-    const auto best = std::min_element(
-        hyps.begin(), hyps.end(),
-        [](const Hypothesis& a, const Hypothesis& b) { return a.score < b.score; });
-    result.hypothesis = static_cast<int>(best - hyps.begin());
-    Hypothesis& h = *best;
+    Hypothesis& h = hyps[0];
     reliable = h.regions;
     result.C1 = h.C1;
     P1.pairs = h.pairs;
@@ -408,8 +417,11 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
     const Eigen::MatrixXd C0 = SignPatternStart(ctx, 8, 20, &score);
     result.hypothesis_scores.push_back(score);
     if (C0.size() == 0) throw Error("mesh", "no non-trivial symmetry candidate found");
-    C2 = ZoomOut(C0, ctx.basis,
-                 std::min(k, std::max(o.zoomout_start_k, static_cast<int>(C0.rows()))));
+    SampledZoomOutOptions zo;
+    zo.step = o.zoomout_step;
+    zo.num_samples = o.zoomout_samples;
+    C2 = SampledZoomOut(C0, ctx.basis,
+                        std::min(k, std::max(o.zoomout_start_k, static_cast<int>(C0.rows()))), zo);
     result.C1 = C2;
     clock.End("fallback_start");
   } else {
@@ -418,10 +430,11 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
 
   // --- refine: ZoomOut from the leading block of C2 up to k.
   if (o.refine_zoomout && o.zoomout_start_k < k) {
-    ZoomOutOptions zo;
+    SampledZoomOutOptions zo;
     zo.step = o.zoomout_step;
+    zo.num_samples = o.zoomout_samples;
     const int k0 = std::min<int>(o.zoomout_start_k, static_cast<int>(C2.rows()));
-    C2 = ZoomOut(C2.topLeftCorner(k0, k0), ctx.basis, k, zo);
+    C2 = SampledZoomOut(C2.topLeftCorner(k0, k0), ctx.basis, k, zo);
     clock.End("zoomout");
   }
   result.C2 = C2;
@@ -429,7 +442,8 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   // --- 3.1 ConvertMap.
   ConvertMapOptions co;
   co.restrict_to_parts = o.restrict_to_parts;
-  std::vector<int> T = ConvertMap(C2, ctx.basis, reliable, co);
+  co.num_threads = o.num_threads;
+  std::vector<int> T = ConvertMap(C2, ctx.basis, ctx.F, reliable, co);
   clock.End("convert_map");
 
   // --- verify.
