@@ -4,6 +4,15 @@
 // AGD is large at the extremities of a shape (finger tips, tail, ears) and
 // smallest near its "centre". The per-source distances are kept: the later
 // stages reuse them (max geodesic distance, distortion checks).
+//
+// S is chosen by pruned-Dijkstra farthest-point sampling (first sample: the
+// vertex farthest from vertex 0), whatever `method`; `method` sets how the
+// distance columns are measured (kDijkstra: edge paths, on up to 2 threads;
+// kHeat: one batched HeatGeodesics::DistanceMatrix; kExact: CGAL, slow).
+// A vertex averages over the sources it can reach (other components: +inf
+// distances are skipped). Columns are stored as float (#V x 150 x 4 bytes =
+// 31.5 MB on a 52k-vertex mesh); the sums are in double.
+// \throw pcofm::Error("num_sources", ...) unless 1 <= num_sources <= #V.
 #pragma once
 
 #include <vector>
@@ -21,10 +30,10 @@ struct AgdOptions {
 };
 
 struct AgdResult {
-  Eigen::VectorXd agd;              // #V
-  std::vector<int> sources;         // the farthest-point samples used
-  Eigen::MatrixXf source_distances; // #V x sources.size(), distance from each sample
-  double max_geodesic_distance = 0; // max over source_distances: the diameter estimate
+  Eigen::VectorXd agd;               // #V
+  std::vector<int> sources;          // the farthest-point samples used
+  Eigen::MatrixXf source_distances;  // #V x sources.size(), distance from each sample
+  double max_geodesic_distance = 0;  // max finite entry of source_distances: the diameter estimate
 };
 
 // V: #V x 3, F: #F x 3.

@@ -8,8 +8,11 @@
 //   eigenvectors  #V x k, B-orthonormal: Phi^T B Phi = I
 //   weights       #V, the diagonal of B (M or ones): the inner product used to
 //                 project a function f (#V x m) onto the basis: Phi^T diag(w) f.
-// The sign of each eigenvector is fixed deterministically (its entry of largest
-// magnitude is positive), so results are reproducible.
+// The sign of each eigenvector is fixed deterministically: its entry of largest
+// magnitude is positive, entries within a relative 1e-6 of that magnitude
+// counting as tied (lowest index wins), so that the odd eigenfunctions of a
+// mirror-symmetric mesh (two extreme entries of opposite sign) get a sign
+// that rounding cannot flip. Results are reproducible across solvers.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,24 +26,41 @@ enum class LaplacianNormalization {
 };
 
 enum class ShiftInvertSolver {
-  kCholmod,      // CHOLMOD supernodal Cholesky of W - sigma B
+  kCholmod,         // CHOLMOD supernodal Cholesky of W - sigma B
   kSimplicialLDLT,  // Eigen::SimplicialLDLT
-  kSparseLU,     // Spectra's default SymShiftInvert (Eigen::SparseLU), the reference
+  kSparseLU,        // Spectra's default SymShiftInvert (Eigen::SparseLU), the reference
 };
 
 struct EigenbasisOptions {
   int k = 100;
   LaplacianNormalization normalization = LaplacianNormalization::kLumpedMass;
   ShiftInvertSolver solver = ShiftInvertSolver::kCholmod;
-  int ncv = 0;             // Lanczos subspace size; 0 = automatic
-  double tolerance = 1e-10;
-  int max_iterations = 1000;
+  int ncv = 0;                // Lanczos subspace size, k < ncv <= #V; 0 = automatic
+  double tolerance = 1e-10;   // Spectra's relative residual tolerance
+  int max_iterations = 1000;  // Lanczos restarts
+  // Shift sigma < 0; 0 = automatic, sigma = -1e-3 / trace(B). Since lambda_1 is of
+  // order 10 / trace(B) for a connected surface (2 / r^2 on a sphere of area
+  // 4 pi r^2), this keeps |sigma| far below lambda_1 at any scale and resolution.
+  double sigma = 0.0;
+  // Single-vector Lanczos can miss copies of a repeated eigenvalue (exact
+  // symmetries: the icosphere). With check_multiplicity, a second small Lanczos
+  // run on the complement of the found eigenvectors looks for eigenvalues below
+  // the k-th; any found are merged and the search repeats. Not done for kSparseLU
+  // (the unmodified Spectra reference).
+  bool check_multiplicity = true;
 };
 
 struct Eigenbasis {
   Eigen::VectorXd eigenvalues;   // k
   Eigen::MatrixXd eigenvectors;  // #V x k
   Eigen::VectorXd weights;       // #V
+
+  // Diagnostics of the solve that produced the basis.
+  double sigma = 0;    // the shift used
+  int ncv = 0;         // the Lanczos subspace size used
+  int iterations = 0;  // Lanczos restarts
+  int operations = 0;  // applications of (W - sigma B)^{-1}
+  int merged = 0;      // eigenpairs recovered by check_multiplicity
 
   int k() const { return static_cast<int>(eigenvalues.size()); }
   // Coefficients of the columns of f (#V x m) in the first `k` basis functions (k x m).

@@ -1,0 +1,60 @@
+#include "pcofm/agd.h"
+
+#include <cmath>
+
+#include "edge_graph.h"
+#include "mesh_checks.h"
+#include "pcofm/error.h"
+
+namespace pcofm {
+
+AgdResult AverageGeodesicDistance(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                  const AgdOptions& options) {
+  internal::CheckTriangleMesh(V, F);
+  const int n = static_cast<int>(V.rows());
+  if (options.num_sources < 1 || options.num_sources > n)
+    throw Error("num_sources", "source count must be between 1 and the number of vertices");
+  AgdResult r;
+  // The samples always come from (pruned) Dijkstra farthest-point sampling: cheap,
+  // and the choice of samples barely depends on the metric. The distance columns
+  // use the requested method.
+  const auto g = internal::BuildEdgeGraph(V, F);
+  r.sources = internal::FarthestPointSamples(g, options.num_sources, -1);
+  const int m = static_cast<int>(r.sources.size());
+  r.source_distances.resize(n, m);
+  if (options.method == GeodesicMethod::kDijkstra) {
+    internal::ParallelFor(m, [&](int j) {
+      Eigen::VectorXd d(n);
+      internal::Dijkstra(g, {r.sources[j]}, d.data());
+      r.source_distances.col(j) = d.cast<float>();
+    });
+  } else if (options.method == GeodesicMethod::kHeat) {
+    r.source_distances = HeatGeodesics(V, F).DistanceMatrix(r.sources).cast<float>();
+  } else {
+    r.source_distances = ExactGeodesicDistances(V, F, r.sources).cast<float>();
+  }
+
+  // Mean over the sources each vertex can reach, summed in double in source order.
+  r.agd = Eigen::VectorXd::Zero(n);
+  double max_d = 0;
+  for (int v = 0; v < n; ++v) {
+    double sum = 0;
+    int reached = 0;
+    for (int j = 0; j < m; ++j) {
+      const float d = r.source_distances(v, j);
+      if (!std::isfinite(d)) continue;
+      sum += d;
+      ++reached;
+      if (d > max_d) max_d = d;
+    }
+    r.agd(v) = reached > 0 ? sum / reached : 0.0;
+  }
+  r.max_geodesic_distance = max_d;
+  if (options.normalize) {
+    const double mx = r.agd.maxCoeff();
+    if (mx > 0) r.agd /= mx;
+  }
+  return r;
+}
+
+}  // namespace pcofm

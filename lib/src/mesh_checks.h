@@ -1,0 +1,31 @@
+// Internal: argument checks shared by the geometry stages (not a public header).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pcofm::internal {
+
+// \throw pcofm::Error("V"/"F", problem) unless V is #V x 3 finite, F is #F x 3
+// with #F >= 1 and every index in [0, #V).
+void CheckTriangleMesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
+// \throw pcofm::Error(name, problem) unless every index is in [0, num_vertices)
+// and, if require_nonempty, there is at least one.
+void CheckVertexIndices(const std::vector<int>& indices, int num_vertices, const std::string& name,
+                        bool require_nonempty = true);
+
+// Number of worker threads the geometry stages use: min(2, hardware threads),
+// overridden by the environment variable PCOFM_THREADS (>= 1). Results never
+// depend on it: work is split into fixed chunks whatever the thread count.
+int NumThreads();
+
+// Runs body(i) for i in [0, count) on up to NumThreads() threads; chunks of
+// consecutive i are taken dynamically, so body must not depend on which thread
+// runs it. The first exception thrown by a body is rethrown.
+void ParallelFor(int count, const std::function<void(int)>& body);
+
+}  // namespace pcofm::internal

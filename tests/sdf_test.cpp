@@ -1,0 +1,107 @@
+#include "pcofm/sdf.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include <Eigen/Geometry>
+
+#include "pcofm/error.h"
+#include "pcofm/shapes.h"
+#include "support/test_shapes.h"
+
+namespace pcofm {
+namespace {
+
+// A sphere stretched along x into a body thick at x < 0 (radius 1) and thin at
+// x > 0 (radius 0.3).
+Mesh Club() {
+  Mesh m = MakeIcosphere(3, 1.0);
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    const double x = m.V(v, 0);
+    const double radius = 0.65 - 0.35 * std::tanh(3.0 * x);
+    m.V(v, 0) = 3.0 * x;
+    m.V(v, 1) *= radius;
+    m.V(v, 2) *= radius;
+  }
+  return m;
+}
+
+TEST(ShapeDiameterFunction, ThickerPartHasLargerSdf) {
+  const Mesh m = Club();
+  const Eigen::VectorXd sdf = ShapeDiameterFunction(m.V, m.F);
+  ASSERT_EQ(sdf.size(), m.num_vertices());
+  EXPECT_NEAR(sdf.maxCoeff(), 1.0, 1e-15);
+  EXPECT_GE(sdf.minCoeff(), 0.0);
+  double thick = 0, thin = 0;
+  int n_thick = 0, n_thin = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (m.V(v, 0) < -1.5) thick += sdf(v), ++n_thick;
+    if (m.V(v, 0) > 1.5) thin += sdf(v), ++n_thin;
+  }
+  ASSERT_GT(n_thick, 10);
+  ASSERT_GT(n_thin, 10);
+  // Diameters 2 and 0.6: the ratio of the means is well above 2.
+  EXPECT_GT(thick / n_thick, 2.0 * thin / n_thin);
+}
+
+TEST(ShapeDiameterFunction, NearlyConstantOnASphere) {
+  const Mesh m = MakeIcosphere(3, 2.0);
+  const Eigen::VectorXd sdf = ShapeDiameterFunction(m.V, m.F);
+  EXPECT_GT(sdf.minCoeff(), 0.95);
+}
+
+TEST(ShapeDiameterFunction, InvariantToScaleTranslationAndOrientation) {
+  const Mesh m = Club();
+  Mesh moved = m;
+  moved.V = ((0.4 * m.V).rowwise() + Eigen::RowVector3d(1, 2, 3)).eval();
+  // Faces flipped inward: the orientation is repaired (outward) first.
+  for (int t = 0; t < moved.num_faces(); ++t) std::swap(moved.F(t, 1), moved.F(t, 2));
+  const Eigen::VectorXd a = ShapeDiameterFunction(m.V, m.F);
+  EXPECT_LT((a - ShapeDiameterFunction(moved.V, moved.F)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ShapeDiameterFunction, NearlyInvariantToRotation) {
+  // CGAL builds each face's ray cone in a frame tied to the coordinate axes, so a
+  // rotation changes which directions are sampled: 25 rays leave a sampling
+  // noise of about 1.5% (mean), 7% (max) here.
+  const Mesh m = Club();
+  Mesh moved = m;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 2).normalized()).toRotationMatrix();
+  moved.V = m.V * R.transpose();
+  const Eigen::VectorXd a = ShapeDiameterFunction(m.V, m.F);
+  const Eigen::VectorXd b = ShapeDiameterFunction(moved.V, moved.F);
+  EXPECT_LT((a - b).cwiseAbs().mean(), 0.03);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 0.15);
+}
+
+TEST(ShapeDiameterFunction, ThreadCountDoesNotMatter) {
+  const Mesh m = Club();
+  setenv("PCOFM_THREADS", "1", 1);
+  const Eigen::VectorXd a = ShapeDiameterFunction(m.V, m.F);
+  setenv("PCOFM_THREADS", "2", 1);
+  const Eigen::VectorXd b = ShapeDiameterFunction(m.V, m.F);
+  unsetenv("PCOFM_THREADS");
+  EXPECT_EQ(a, b);
+}
+
+TEST(ShapeDiameterFunction, RejectsBadOptionsAndMeshes) {
+  const Mesh m = MakeIcosphere(1);
+  SdfOptions o;
+  o.num_rays = 0;
+  EXPECT_THROW(ShapeDiameterFunction(m.V, m.F, o), Error);
+  o.num_rays = 25;
+  o.cone_angle = 4.0;
+  EXPECT_THROW(ShapeDiameterFunction(m.V, m.F, o), Error);
+  // An edge with three faces.
+  Eigen::MatrixXd V(5, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
+  Eigen::MatrixXi F(3, 3);
+  F << 0, 1, 2, 0, 1, 3, 0, 1, 4;
+  EXPECT_THROW(ShapeDiameterFunction(V, F), Error);
+}
+
+}  // namespace
+}  // namespace pcofm
