@@ -46,6 +46,30 @@ TEST(ShapeDiameterFunction, ThickerPartHasLargerSdf) {
   EXPECT_GT(thick / n_thick, 2.0 * thin / n_thin);
 }
 
+TEST(ShapeDiameterFunction, SampledModeKeepsThickAndThinApart) {
+  // Rays from 300 of the 1280 faces only, the rest filled along edges.
+  const Mesh m = Club();
+  SdfOptions o;
+  o.max_samples = 300;
+  const Eigen::VectorXd sdf = ShapeDiameterFunction(m.V, m.F, o);
+  o.max_samples = 0;
+  const Eigen::VectorXd full = ShapeDiameterFunction(m.V, m.F, o);
+  EXPECT_NEAR(sdf.maxCoeff(), 1.0, 1e-15);
+  double thick = 0, thin = 0;
+  int n_thick = 0, n_thin = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (m.V(v, 0) < -1.5) thick += sdf(v), ++n_thick;
+    if (m.V(v, 0) > 1.5) thin += sdf(v), ++n_thin;
+  }
+  EXPECT_GT(thick / n_thick, 2.0 * thin / n_thin);
+  const Eigen::VectorXd a = sdf.array() - sdf.mean(), b = full.array() - full.mean();
+  EXPECT_GT(a.dot(b) / (a.norm() * b.norm()), 0.9);
+  setenv("PCOFM_THREADS", "1", 1);
+  o.max_samples = 300;
+  EXPECT_EQ(ShapeDiameterFunction(m.V, m.F, o), sdf);
+  unsetenv("PCOFM_THREADS");
+}
+
 TEST(ShapeDiameterFunction, NearlyConstantOnASphere) {
   const Mesh m = MakeIcosphere(3, 2.0);
   const Eigen::VectorXd sdf = ShapeDiameterFunction(m.V, m.F);
@@ -65,14 +89,16 @@ TEST(ShapeDiameterFunction, InvariantToScaleTranslationAndOrientation) {
 TEST(ShapeDiameterFunction, NearlyInvariantToRotation) {
   // CGAL builds each face's ray cone in a frame tied to the coordinate axes, so a
   // rotation changes which directions are sampled: 25 rays leave a sampling
-  // noise of about 1.5% (mean), 7% (max) here.
+  // noise of about 1.5% (mean), 7% (max) here (with 10 rays: 2%, 22%).
   const Mesh m = Club();
   Mesh moved = m;
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 2).normalized()).toRotationMatrix();
   moved.V = m.V * R.transpose();
-  const Eigen::VectorXd a = ShapeDiameterFunction(m.V, m.F);
-  const Eigen::VectorXd b = ShapeDiameterFunction(moved.V, moved.F);
+  SdfOptions o;
+  o.num_rays = 25;
+  const Eigen::VectorXd a = ShapeDiameterFunction(m.V, m.F, o);
+  const Eigen::VectorXd b = ShapeDiameterFunction(moved.V, moved.F, o);
   EXPECT_LT((a - b).cwiseAbs().mean(), 0.03);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 0.15);
 }
@@ -94,6 +120,9 @@ TEST(ShapeDiameterFunction, RejectsBadOptionsAndMeshes) {
   EXPECT_THROW(ShapeDiameterFunction(m.V, m.F, o), Error);
   o.num_rays = 25;
   o.cone_angle = 4.0;
+  EXPECT_THROW(ShapeDiameterFunction(m.V, m.F, o), Error);
+  o.cone_angle = 1.0;
+  o.max_samples = -1;
   EXPECT_THROW(ShapeDiameterFunction(m.V, m.F, o), Error);
   // An edge with three faces.
   Eigen::MatrixXd V(5, 3);
