@@ -120,6 +120,12 @@ TEST(ReadFileToString, Errors) {
   } catch (const Error& e) {
     EXPECT_EQ(e.problem(), "is a directory");
   }
+  try {
+    ReadFileToString("/dev/zero");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.problem(), "is a device, not a file");
+  }
   testing::WriteFile(dir.File("ten"), "0123456789");
   EXPECT_EQ(ReadFileToString(dir.File("ten"), 10), "0123456789");
   try {

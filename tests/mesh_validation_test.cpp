@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "pcofm/error.h"
@@ -424,6 +425,65 @@ TEST(CleanMesh, NothingLeftIsAnError) {
   } catch (const Error& e) {
     EXPECT_EQ(e.subject(), "zeros.off");
     EXPECT_EQ(e.problem(), "no faces are left after clean-up");
+  }
+}
+
+// Random damage of the kinds CleanMesh repairs. Whatever the mix, cleaning
+// succeeds, the maps agree, the result validates, and it is a fixed point.
+TEST(CleanMesh, RepairsRandomDamage) {
+  std::mt19937 rng(2024);
+  auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  for (int trial = 0; trial < 300; ++trial) {
+    Mesh m = trial % 3 == 0 ? testing::Torus(8, 6) : MakeIcosphere(1);
+    if (trial % 4 == 1) m = Concat(m, testing::Tetrahedron(0.3, {4, 0, 0}));
+    if (trial % 5 == 2) {  // glue a second sphere on at one vertex: a non-manifold vertex
+      Mesh other = MakeIcosphere(0, 0.5);
+      other.V.rowwise() += Eigen::RowVector3d(1.5, 0, 0);
+      const int base = m.num_vertices();
+      m = Concat(m, other);
+      const int shared = pick(base);
+      for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+        for (int j = 0; j < 3; ++j)
+          if (m.F(f, j) == base) m.F(f, j) = shared;
+    }
+    std::vector<Eigen::RowVector3i> faces;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+      const int r = pick(40);
+      if (r == 0) continue;  // a hole
+      Eigen::RowVector3i t = m.F.row(f);
+      if (r == 1) std::swap(t[1], t[2]);  // turned
+      faces.push_back(t);
+      if (r == 2) faces.push_back(t);                                     // duplicate
+      if (r == 3) faces.push_back(Eigen::RowVector3i(t[2], t[1], t[0]));  // turned duplicate
+      if (r == 4) faces.push_back(Eigen::RowVector3i(t[0], t[0], t[1]));  // repeated corner
+    }
+    std::shuffle(faces.begin(), faces.end(), rng);
+    m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t f = 0; f < faces.size(); ++f) m.F.row(static_cast<Eigen::Index>(f)) = faces[f];
+    const int extra = pick(4);  // isolated vertices
+    m.V.conservativeResize(m.V.rows() + extra, 3);
+    if (extra) m.V.bottomRows(extra).setConstant(9.0);
+
+    CleanedMesh c;
+    ASSERT_NO_THROW(c = CleanMesh(m, "damaged")) << trial;
+    ExpectMapsConsistent(m, c);
+    EXPECT_NO_THROW(ValidateMesh(c.mesh, "cleaned"));
+    ExpectCleanIsFixedPoint(c);
+    EXPECT_EQ(InspectMesh(c.mesh).num_components, 1);
+
+    // Keeping what could be repaired must not crash either.
+    CleanOptions keep;
+    keep.remove_degenerate_faces = trial % 2 == 0;
+    keep.remove_duplicate_faces = false;
+    keep.keep_largest_component = false;
+    keep.split_nonmanifold_vertices = trial % 3 != 0;
+    keep.orient_faces = trial % 5 != 0;
+    try {
+      const CleanedMesh k = CleanMesh(m, "damaged", keep);
+      ExpectMapsConsistent(m, k);
+    } catch (const Error& e) {
+      EXPECT_THAT(e.problem(), HasSubstr("non-manifold edge"));
+    }
   }
 }
 

@@ -151,6 +151,7 @@ std::string ReadFileToString(const std::string& path, std::int64_t max_bytes) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) fail("cannot read: " + ErrnoText(errno));
   if (S_ISDIR(st.st_mode)) fail("is a directory");
+  if (!is_stdin && (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode))) fail("is a device, not a file");
   const std::string too_big = "larger than " + std::to_string(max_bytes) + " bytes";
   std::string data;
   if (S_ISREG(st.st_mode)) {

@@ -90,10 +90,14 @@ void MeshBuilder::CheckAndReserve(std::int64_t nv, std::int64_t nf, std::int64_t
   if (nf > fmax)
     Fail(w + " announces " + std::to_string(nf) + " faces, more than the limit of " +
          std::to_string(fmax));
-  // nv, nf < 2^31 and the minimum sizes are small, so this cannot overflow.
-  // The last separator may be missing, hence the one byte of slack.
-  const std::int64_t need = nv * min_vertex_bytes + nf * min_face_bytes;
-  if (need > bytes_left + 1)
+  // The last separator may be missing, hence the one byte of slack. Divisions
+  // first, so that no product can overflow.
+  const std::int64_t room = std::max<std::int64_t>(bytes_left, 0) + 1;
+  const bool fits =
+      (min_vertex_bytes <= 0 || nv <= room / min_vertex_bytes) &&
+      (min_face_bytes <= 0 ||
+       nf <= (room - nv * std::max<std::int64_t>(min_vertex_bytes, 0)) / min_face_bytes);
+  if (!fits)
     Fail("truncated: " + w + " announces " + std::to_string(nv) + " vertices and " +
          std::to_string(nf) + " faces, more than the remaining " + std::to_string(bytes_left) +
          " bytes can hold");
@@ -185,7 +189,10 @@ struct LzmaGuard {
 
 std::string DecompressXz(std::string_view data, const std::string& name, std::int64_t max_bytes) {
   lzma_stream strm = LZMA_STREAM_INIT;
-  if (lzma_stream_decoder(&strm, UINT64_MAX, LZMA_CONCATENATED) != LZMA_OK)
+  // xz's presets need at most 65 MiB to decompress; a header asking for more
+  // than kMemLimit is refused rather than allocated.
+  constexpr std::uint64_t kMemLimit = std::uint64_t{256} << 20;
+  if (lzma_stream_decoder(&strm, kMemLimit, LZMA_CONCATENATED) != LZMA_OK)
     throw Error(name, "cannot start the xz decoder");
   LzmaGuard guard{&strm};
   strm.next_in = reinterpret_cast<const uint8_t*>(data.data());
@@ -220,6 +227,8 @@ std::string DecompressXz(std::string_view data, const std::string& name, std::in
         throw Error(name, "corrupt xz data");
       case LZMA_BUF_ERROR:
         throw Error(name, "truncated xz data");
+      case LZMA_MEMLIMIT_ERROR:
+        throw Error(name, "xz data needs more than 256 MiB of memory to decompress");
       case LZMA_MEM_ERROR:
         throw Error(name, "out of memory while decompressing");
       case LZMA_OPTIONS_ERROR:

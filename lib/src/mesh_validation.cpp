@@ -341,19 +341,25 @@ Topology Analyze(const Eigen::MatrixXd& V, int nv, const std::vector<Tri>& T) {
         if (open[topo.component[T[f][0]]] == 2) topo.flip[f] ^= 1;
   }
 
-  // Boundary loops.
-  if (topo.num_nonmanifold_edges == 0) {
+  // Boundary loops: walk each loop, rotating around its vertices. In a mesh
+  // with manifold edges and distinct corners every rotation ends within its fan,
+  // so the walk is O(#F); the budget only guards against malformed input, for
+  // which (as for non-manifold edges) the connected pieces of the boundary are
+  // counted instead.
+  bool walked = topo.num_nonmanifold_edges == 0;
+  if (walked) {
+    std::int64_t budget = 12 * static_cast<std::int64_t>(nf) + 16;
     std::vector<char> visited(3 * static_cast<size_t>(nf), 0);
-    for (int he0 = 0; he0 < 3 * nf; ++he0) {
+    for (int he0 = 0; he0 < 3 * nf && walked; ++he0) {
       if (nb[he0] != -1 || visited[he0]) continue;
       ++topo.num_boundary_loops;
       int he = he0;
       int to = T[he0 / 3][(he0 % 3 + 1) % 3];
-      for (int step = 0; step <= topo.num_boundary_edges; ++step) {
+      for (;;) {
         visited[he] = 1;
         // Rotate around `to`, from edge he through interior edges, to the next boundary edge.
         int g = he / 3, ge = he % 3, next = -1;
-        for (int guard = 0; guard <= nf; ++guard) {
+        while (--budget > 0) {
           const int p = Pos(T[g], to);
           const int other = ge == p ? (p + 2) % 3 : p;
           const int n = nb[3 * g + other];
@@ -368,6 +374,10 @@ Topology Analyze(const Eigen::MatrixXd& V, int nv, const std::vector<Tri>& T) {
           g = n;
           ge = first_has_w ? pn : (pn + 2) % 3;
         }
+        if (budget <= 0) {
+          walked = false;
+          break;
+        }
         if (next < 0 || next == he0 || visited[next]) break;
         const Tri& tn = T[next / 3];
         const int ne = next % 3;
@@ -375,8 +385,9 @@ Topology Analyze(const Eigen::MatrixXd& V, int nv, const std::vector<Tri>& T) {
         he = next;
       }
     }
-  } else {
-    // Without a well-defined rotation, count connected pieces of the boundary.
+  }
+  if (!walked) {
+    topo.num_boundary_loops = 0;
     UnionFind bverts(nv);
     std::vector<char> on_boundary(nv, 0);
     for (int he = 0; he < 3 * nf; ++he)
@@ -695,7 +706,7 @@ CleanedMesh CleanMesh(const Mesh& mesh, const std::string& name, const CleanOpti
   out.mesh.F.resize(static_cast<Eigen::Index>(T.size()), 3);
   for (size_t f = 0; f < T.size(); ++f)
     for (int j = 0; j < 3; ++j) out.mesh.F(static_cast<Eigen::Index>(f), j) = remap[T[f][j]];
-  for (const auto& r : out.repairs) LOG(INFO) << name << ": " << r;
+  for (const auto& r : out.repairs) VLOG(1) << name << ": " << r;
   return out;
 }
 

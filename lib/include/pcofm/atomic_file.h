@@ -21,9 +21,10 @@ namespace pcofm {
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
                          bool binary = false);
 
-// Reads a whole file into memory; "-" reads standard input to its end.
-// \throw pcofm::Error(path, problem) if the path is missing, a directory,
-//        unreadable, or longer than max_bytes.
+// Reads a whole file into memory; "-" reads standard input to its end (pipes
+// and FIFOs are read as they come, up to max_bytes).
+// \throw pcofm::Error(path, problem) if the path is missing, a directory, a
+//        device, unreadable, or longer than max_bytes.
 std::string ReadFileToString(const std::string& path,
                              std::int64_t max_bytes = std::numeric_limits<std::int64_t>::max());
 
