@@ -5,7 +5,8 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PCOFM_BUILD_FUZZERS needs clang (libFuzzer)")
 endif()
 file(GLOB PCOFM_READER_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/lib/src/mesh_io*.cpp ${PROJECT_SOURCE_DIR}/lib/src/atomic_file.cpp)
+  ${PROJECT_SOURCE_DIR}/lib/src/mesh_io*.cpp ${PROJECT_SOURCE_DIR}/lib/src/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/lib/src/mesh_validation.cpp)
 add_executable(mesh_reader_fuzzer mesh_reader_fuzzer.cpp ${PCOFM_READER_SOURCES})
 target_include_directories(mesh_reader_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
 target_compile_options(mesh_reader_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined -g)

@@ -1,5 +1,7 @@
 // libFuzzer target for the mesh readers: any bytes, any format, must give a
 // valid mesh or a pcofm::Error, never a crash, a hang or a huge allocation.
+// A mesh that loads goes on through InspectMesh and CleanMesh, which must
+// not crash either, and whose result must validate.
 //   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DPCOFM_BUILD_FUZZERS=ON
 //   cmake --build build-fuzz --target mesh_reader_fuzzer
 //   build-fuzz/bin/mesh_reader_fuzzer -max_len=4096 -max_total_time=600 CORPUS_DIR
@@ -10,6 +12,7 @@
 
 #include "pcofm/error.h"
 #include "pcofm/mesh_io.h"
+#include "pcofm/mesh_validation.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   if (size == 0) return 0;
@@ -30,6 +33,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
         !m.V.allFinite() || m.F.minCoeff() < 0 || m.F.maxCoeff() >= m.num_vertices())
       std::abort();
     if (colors.size() > 0 && (colors.rows() != m.V.rows() || colors.cols() != 3)) std::abort();
+    const pcofm::MeshInfo info = pcofm::InspectMesh(m);
+    if (info.num_vertices != m.num_vertices()) std::abort();
+    try {
+      pcofm::CleanOptions clean;
+      clean.keep_largest_component = (data[0] & 16) == 0;
+      clean.remove_degenerate_faces = (data[0] & 32) == 0;
+      const pcofm::CleanedMesh c = pcofm::CleanMesh(m, "fuzz", clean);
+      if (clean.remove_degenerate_faces) pcofm::ValidateMesh(c.mesh, "cleaned");
+      for (int v : c.new_to_old)
+        if (v < 0 || v >= m.num_vertices()) std::abort();
+    } catch (const pcofm::Error& e) {
+      if (std::string(e.subject()) == "cleaned") std::abort();  // clean-up must give a valid mesh
+    }
   } catch (const pcofm::Error& e) {
     if (std::string(e.what()).find('\n') != std::string::npos) std::abort();
   }
