@@ -7,3 +7,4 @@ pcofm_build
 PCOFM="$PCOFM_BUILD_DIR/bin/pcofm"
 DEMO_MESH="$PCOFM_ROOT/examples/data/demo_animal.off"
 "$PCOFM" info "$DEMO_MESH"
+"$PCOFM" spectrum "$DEMO_MESH" --k 12
