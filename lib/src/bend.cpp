@@ -50,7 +50,7 @@ struct Bender {
 
   Vector3d Apply(const Vector3d& rest, const Vector3d& current) const {
     const double s = (rest - root).dot(dir);
-    if (s <= s0) return current;
+    if (s <= s0 || angle == 0.0) return current;
     const double ss = std::min(s, s0 + blend);
     // The rest-pose frame at ss, carried to the bent one. `current` equals
     // `rest` unless an earlier (distal) bend has moved it rigidly.

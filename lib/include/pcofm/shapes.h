@@ -8,30 +8,39 @@
 //
 // Mirror-built shapes (MakeMirrorAnimal, MakeMirrorHumanoid, MakeVase, MakeTable):
 //   1. the shape is a smooth implicit function f (f < 0 inside): a smooth union
-//      (polynomial smooth-min) of round cones and ellipsoids, even in x;
-//   2. CGAL Mesh_3 meshes {f = 0}; the result is clipped to the half x >= 0
-//      (the quarter x >= 0, y >= 0 for the table);
-//   3. the half is isotropically remeshed (CGAL) at a target edge length chosen
-//      from the vertex budget; the cut boundary stays on the plane, its vertices
-//      slide along it; vertices are then projected onto {f = 0} (Newton steps);
-//   4. the half is mirrored by x -> -x and welded along the plane x = 0.
+//      (polynomial smooth-min) of round cones and ellipsoids, evaluated at
+//      (|x|, y, z) so that it is exactly even in x;
+//   2. CGAL Mesh_3 meshes {f = 0} (surface criteria only, a fixed moderate
+//      resolution); the result is clipped to the half x >= 0 (the quarter
+//      x >= 0, y >= 0 for the table);
+//   3. the half is isotropically remeshed (CGAL) at the edge length the vertex
+//      budget asks for, interior vertices projected onto {f = 0} by Newton
+//      steps; the cut border stays on the plane, its vertices slide along it
+//      and are projected onto the section curve within the plane; seam edges
+//      much shorter than the target are collapsed and interior edges joining
+//      two seam vertices are split;
+//   4. the half is mirrored by x -> -x and welded along the plane x = 0; if the
+//      vertex count misses the budget by more than 3%, step 3 is redone with a
+//      corrected edge length (at most twice).
 // Invariants (tested): closed, edge-manifold, one component, genus 0 (Euler
 // characteristic 2), consistently oriented with outward normals, no degenerate
-// or sliver triangles (the smallest angle is bounded away from 0), edge lengths
-// roughly uniform; and exact mirror symmetry:
+// or sliver triangles (smallest angle > 10 degrees, largest < 140 degrees),
+// edge lengths within [0.3, 2] x their mean; and exact mirror symmetry:
 //   V(symmetry[v]) == (-V(v, 0), V(v, 1), V(v, 2))   bit for bit,
 //   symmetry[symmetry[v]] == v,  symmetry[v] == v  exactly when V(v, 0) == 0,
 //   (a, b, c) a face  <=>  (symmetry[c], symmetry[b], symmetry[a]) a face.
-// The vertex count is target_vertices to within about 5%. The mesh depends only
-// on the options: the same options give the same mesh, bit for bit, on one
-// build. `seed` seeds the mesher's random choices, so two seeds give two
-// different triangulations of the same surface (and, for the blob, two
-// different surfaces).
+// The vertex count is target_vertices to within about 5% (3% measured). Thin
+// parts need a minimum resolution: below kMinShapeVertices the generators
+// refuse. The mesh depends only on the options: the same options give the
+// same mesh, bit for bit, on one build. `seed` seeds the mesher's random
+// choices, so two seeds give two different triangulations of the same surface
+// (and, for the blob, two different surfaces).
 //
 // Frame of the animal and the humanoid: y up, z forward (the way the head
 // faces), x to the shape's left; the mirror plane is x = 0. The animal is about
-// 1.9 long (tail to nose) and 1.3 high; the humanoid is 1.75 tall. Both have
-// named limbs (Limb) that BendNearIsometric (pcofm/bend.h) can pose.
+// 1.72 long (tail tip to nose), 1.27 high and 0.39 wide; the humanoid is 1.75
+// tall and stands on y = 0. Both have named limbs (Limb) that
+// BendNearIsometric (pcofm/bend.h) can pose.
 #pragma once
 
 #include <cstdint>
@@ -83,7 +92,7 @@ struct ShapeOptions {
   std::uint32_t seed = 0;      // seeds the mesher (and the blob's surface)
 };
 
-inline constexpr int kMinShapeVertices = 500;
+inline constexpr int kMinShapeVertices = 1000;
 inline constexpr int kMaxShapeVertices = 400000;
 
 struct AnimalOptions : ShapeOptions {
