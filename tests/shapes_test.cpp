@@ -58,6 +58,20 @@ std::pair<double, double> AngleRange(const Mesh& m) {
   return {lo, hi};
 }
 
+// Edges whose two opposite angles sum to more than pi: negative cotangent weight.
+int NonDelaunayEdges(const Mesh& m) {
+  std::map<std::pair<int, int>, double> opposite;
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int j = 0; j < 3; ++j) {
+      const int a = m.F(f, j), b = m.F(f, (j + 1) % 3), c = m.F(f, (j + 2) % 3);
+      const Eigen::Vector3d u = m.V.row(a) - m.V.row(c), w = m.V.row(b) - m.V.row(c);
+      opposite[std::minmax(a, b)] += std::atan2(u.cross(w).norm(), u.dot(w));
+    }
+  int count = 0;
+  for (const auto& [edge, sum] : opposite) count += sum > M_PI + 1e-9;
+  return count;
+}
+
 std::vector<double> EdgeLengths(const Mesh& m) {
   std::set<std::pair<int, int>> edges;
   for (int f = 0; f < m.num_faces(); ++f)
@@ -84,8 +98,11 @@ void ExpectCleanSphereTopology(const Mesh& m, int target_vertices) {
   EXPECT_GT(SignedVolume(m), 0.0) << "faces must be oriented outwards";
   EXPECT_NEAR(m.num_vertices(), target_vertices, 0.05 * target_vertices);
   const auto [lo, hi] = AngleRange(m);
-  EXPECT_GT(lo, 10.0) << "sliver triangle";
-  EXPECT_LT(hi, 140.0) << "obtuse sliver";
+  EXPECT_GT(lo, 18.0) << "sliver triangle";
+  EXPECT_LT(hi, 125.0) << "obtuse triangle";
+  // Nearly all edges are Delaunay (opposite angles sum to at most pi), so the
+  // cotangent Laplacian has (almost) no negative weight.
+  EXPECT_LE(NonDelaunayEdges(m), m.num_faces() / 200);
   const std::vector<double> len = EdgeLengths(m);
   double mean = 0;
   for (double l : len) mean += l / static_cast<double>(len.size());

@@ -112,9 +112,9 @@ double MeanEdgeLength(const SurfaceMesh& m) {
 // Vertex on the plane `axis` = 0 (after snapping), i.e. on the seam.
 bool OnPlane(const Point& p, int axis) { return (axis == 0 ? p.x() : p.y()) == 0.0; }
 
-// Cuts away the part with coordinate `axis` < 0 and checks that the new border
-// lies on the plane.
-void ClipHalf(SurfaceMesh& mesh, int axis, double snap) {
+// Cuts away the part with coordinate `axis` < 0 and checks that the border
+// lies on the mirror planes of `s`.
+void ClipHalf(SurfaceMesh& mesh, int axis, double snap, const ImplicitSurface& s) {
   // Vertices very close to the plane go onto it, so the cut makes no slivers.
   for (auto v : mesh.vertices()) {
     Point p = mesh.point(v);
@@ -127,9 +127,44 @@ void ClipHalf(SurfaceMesh& mesh, int axis, double snap) {
   for (auto h : mesh.halfedges()) {
     if (!mesh.is_border(h)) continue;
     const Point& p = mesh.point(mesh.target(h));
-    if (!OnPlane(p, 0) && !OnPlane(p, 1))
+    if (!(s.mirror_x && OnPlane(p, 0)) && !(s.mirror_y && OnPlane(p, 1)))
       throw Error("shape", "the cut boundary left the mirror plane");
   }
+}
+
+// Flips interior edges whose two opposite angles sum to more than pi (the
+// intrinsic Delaunay criterion), which removes the flat obtuse triangles the
+// remesher leaves between the seam and a vertex that came close to it. An edge
+// is not flipped if the new edge would join two border vertices (a chord),
+// already exists, or if a new triangle would turn against the old ones.
+int DelaunayFlips(SurfaceMesh& mesh) {
+  auto angle = [&](VertexIndex a, VertexIndex b, VertexIndex c) {  // at a
+    const K::Vector_3 u = mesh.point(b) - mesh.point(a), w = mesh.point(c) - mesh.point(a);
+    return std::atan2(std::sqrt(CGAL::cross_product(u, w).squared_length()), u * w);
+  };
+  int flips = 0;
+  for (int pass = 0; pass < 10; ++pass) {
+    int flipped = 0;
+    for (auto e : mesh.edges()) {
+      if (mesh.is_border(e)) continue;
+      const auto h = mesh.halfedge(e), o = mesh.opposite(h);
+      const VertexIndex a = mesh.source(h), b = mesh.target(h);
+      const VertexIndex c = mesh.target(mesh.next(h)), d = mesh.target(mesh.next(o));
+      if (angle(c, a, b) + angle(d, b, a) <= M_PI + 1e-9) continue;
+      if (mesh.is_border(c) && mesh.is_border(d)) continue;
+      if (CGAL::halfedge(c, d, mesh).second) continue;
+      const K::Vector_3 n_old = CGAL::normal(mesh.point(a), mesh.point(b), mesh.point(c)) +
+                                CGAL::normal(mesh.point(b), mesh.point(a), mesh.point(d));
+      const K::Vector_3 n1 = CGAL::normal(mesh.point(c), mesh.point(d), mesh.point(b));
+      const K::Vector_3 n2 = CGAL::normal(mesh.point(d), mesh.point(c), mesh.point(a));
+      if (n1 * n_old <= 0 || n2 * n_old <= 0) continue;
+      CGAL::Euler::flip_edge(h, mesh);
+      ++flipped;
+    }
+    flips += flipped;
+    if (flipped == 0) break;
+  }
+  return flips;
 }
 
 struct HalfMesh {
@@ -173,6 +208,7 @@ HalfMesh Remesh(const SurfaceMesh& clipped, const ImplicitSurface& s, double tar
   // along the (now accurate) polyline, and the last snap moves them very little.
   remesh(1);
   snap_border();
+  DelaunayFlips(mesh);
   // Repairs the remesher leaves to us, both at tips of thin parts on the plane
   // at coarse resolutions:
   // - a very short border edge (two seam vertices bunched up by the snapping):
@@ -222,6 +258,7 @@ HalfMesh Remesh(const SurfaceMesh& clipped, const ImplicitSurface& s, double tar
         mesh, CGAL::parameters::number_of_iterations(3).vertex_is_constrained_map(pinned));
     for (auto v : mesh.vertices())
       if (!mesh.is_border(v)) mesh.point(v) = projection(v);
+    DelaunayFlips(mesh);
   }
   mesh.collect_garbage();
 
@@ -330,11 +367,9 @@ MirroredMesh MeshImplicitSurface(const ImplicitSurface& s, int target_vertices,
   SurfaceMesh mesh = MeshWithMesh3(s, seed);
   const double full_area = PMP::area(mesh);
   const double snap = 1e-3 * MeanEdgeLength(mesh);
-  if (s.mirror_x) ClipHalf(mesh, 0, snap);
-  if (s.mirror_y) ClipHalf(mesh, 1, snap);
-  if (!s.mirror_x && !s.mirror_y) {
-    // A shape without a mirror plane is remeshed whole: it has no border.
-  }
+  // A shape without a mirror plane is remeshed whole (it has no border).
+  if (s.mirror_x) ClipHalf(mesh, 0, snap, s);
+  if (s.mirror_y) ClipHalf(mesh, 1, snap, s);
 
   // Edge length for the vertex budget: a closed mesh of N vertices has about 2N
   // triangles; equilateral ones of side L cover sqrt(3)/4 L^2 each. The
@@ -342,10 +377,10 @@ MirroredMesh MeshImplicitSurface(const ImplicitSurface& s, int target_vertices,
   // one correction from the first result brings the count within a few percent.
   double length = 1.08 * std::sqrt(2.0 * full_area / (std::sqrt(3.0) * target_vertices));
   const int iterations = 6;
-  MirroredMesh out;
+  MirroredMesh best;
   for (int attempt = 0; attempt < 3; ++attempt) {
     HalfMesh half = Remesh(mesh, s, length, iterations);
-    out = MirroredMesh();
+    MirroredMesh out;
     out.mesh.V = std::move(half.V);
     out.mesh.F = std::move(half.F);
     if (s.mirror_y) out.mirror_y = MirrorWeld(out.mesh.V, out.mesh.F, 1, {});
@@ -359,10 +394,13 @@ MirroredMesh MeshImplicitSurface(const ImplicitSurface& s, int target_vertices,
     const double ratio = static_cast<double>(out.mesh.num_vertices()) / target_vertices;
     VLOG(1) << "shape mesher: target edge " << length << " -> " << out.mesh.num_vertices()
             << " vertices (target " << target_vertices << ")";
+    if (attempt == 0 || std::abs(out.mesh.num_vertices() - target_vertices) <
+                            std::abs(best.mesh.num_vertices() - target_vertices))
+      best = std::move(out);
     if (std::abs(ratio - 1.0) < 0.03) break;
     length *= std::sqrt(ratio);
   }
-  return out;
+  return best;
 }
 
 }  // namespace pcofm::internal

@@ -16,16 +16,20 @@
 //   3. the half is isotropically remeshed (CGAL) at the edge length the vertex
 //      budget asks for, interior vertices projected onto {f = 0} by Newton
 //      steps; the cut border stays on the plane, its vertices slide along it
-//      and are projected onto the section curve within the plane; seam edges
-//      much shorter than the target are collapsed and interior edges joining
-//      two seam vertices are split;
+//      and are projected onto the section curve within the plane; then
+//      intrinsic-Delaunay edge flips inside the half; seam edges much shorter
+//      than the target are collapsed and interior edges joining two seam
+//      vertices are split;
 //   4. the half is mirrored by x -> -x and welded along the plane x = 0; if the
 //      vertex count misses the budget by more than 3%, step 3 is redone with a
 //      corrected edge length (at most twice).
 // Invariants (tested): closed, edge-manifold, one component, genus 0 (Euler
 // characteristic 2), consistently oriented with outward normals, no degenerate
-// or sliver triangles (smallest angle > 10 degrees, largest < 140 degrees),
-// edge lengths within [0.3, 2] x their mean; and exact mirror symmetry:
+// or sliver triangles (tested: every angle in (18, 125) degrees; measured over
+// 125 meshes, 5 kinds x 1000..12000 vertices x 5 seeds: 24.1 to 115.9), at most
+// 0.5% non-Delaunay edges (negative cotangent weights; measured: at most 4 of
+// 36,000, mostly seam edges, which cannot be flipped), edge lengths within
+// [0.3, 2] x their mean; and exact mirror symmetry:
 //   V(symmetry[v]) == (-V(v, 0), V(v, 1), V(v, 2))   bit for bit,
 //   symmetry[symmetry[v]] == v,  symmetry[v] == v  exactly when V(v, 0) == 0,
 //   (a, b, c) a face  <=>  (symmetry[c], symmetry[b], symmetry[a]) a face.
