@@ -55,6 +55,8 @@ d(T(u), u'); a shape's correspondence rate is the fraction of points with error
                       paper-novote paper without voting (Table 2, left)
                       ls, ir       paper with the LS / IR solvers (Table 1)
                       wen-yin      paper with the Wen-Yin solver
+                    METHOD+NAME=VALUE+... adds option overrides, e.g.
+                      ours+lambda=0.01+num_hypotheses=1
                     methods share each shape's basis and descriptors
   --jobs N          shapes processed in parallel (default 1)
   --out DIR         results directory (default bench-<dataset>-<gt>)
@@ -342,14 +344,29 @@ int RunBench(const std::vector<std::string>& args) {
   p.Finish();
 
   std::vector<Method> methods;
-  for (const auto& name : SplitList(methods_arg)) {
-    bool found = false;
+  for (const auto& spec : SplitList(methods_arg)) {
+    // "base+name=value+...": a method with option overrides.
+    std::vector<std::string> parts;
+    std::stringstream ss(spec);
+    for (std::string part; std::getline(ss, part, '+');) parts.push_back(part);
+    const Method* base_method = nullptr;
     for (const auto& m : AllMethods())
-      if (m.name == name) {
-        methods.push_back(m);
-        found = true;
-      }
-    if (!found) throw Error("--methods", "unknown method '" + name + "'");
+      if (m.name == parts[0]) base_method = &m;
+    if (base_method == nullptr) throw Error("--methods", "unknown method '" + parts[0] + "'");
+    std::vector<std::pair<std::string, std::string>> overrides;
+    for (size_t i = 1; i < parts.size(); ++i) {
+      const auto eq = parts[i].find('=');
+      if (eq == std::string::npos)
+        throw Error("--methods", "expected NAME=VALUE in '" + spec + "', got '" + parts[i] + "'");
+      overrides.emplace_back(parts[i].substr(0, eq), parts[i].substr(eq + 1));
+      DetectOptions check;
+      SetDetectOption(&check, overrides.back().first, overrides.back().second);
+    }
+    auto apply = base_method->apply;
+    methods.push_back({spec, [apply, overrides](DetectOptions* o) {
+                         apply(o);
+                         for (const auto& [k, v] : overrides) SetDetectOption(o, k, v);
+                       }});
   }
   if (methods.empty()) throw Error("--methods", "no method given");
   std::vector<std::string> method_names;
