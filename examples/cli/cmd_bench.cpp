@@ -349,8 +349,9 @@ int RunBench(const std::vector<std::string>& args) {
     std::vector<std::string> parts;
     std::stringstream ss(spec);
     for (std::string part; std::getline(ss, part, '+');) parts.push_back(part);
+    static const std::vector<Method> all_methods = AllMethods();
     const Method* base_method = nullptr;
-    for (const auto& m : AllMethods())
+    for (const auto& m : all_methods)
       if (m.name == parts[0]) base_method = &m;
     if (base_method == nullptr) throw Error("--methods", "unknown method '" + parts[0] + "'");
     std::vector<std::pair<std::string, std::string>> overrides;
