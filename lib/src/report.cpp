@@ -66,6 +66,19 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
                      {"votes", p.votes},
                      {"group_size", p.group_size}});
   j["voted_pairs"] = voted;
+  auto maps = [](const std::vector<PointMapScore>& v) {
+    json a = json::array();
+    for (const auto& m : v)
+      a.push_back({{"image", m.image},
+                   {"max_distortion", m.max_distortion},
+                   {"mean_distortion", m.mean_distortion},
+                   {"agd", m.agd_difference},
+                   {"hks", m.hks_difference},
+                   {"wks", m.wks_difference}});
+    return a;
+  };
+  j["ambiguous_maps"] = maps(r.pairs.ambiguous);
+  j["best_involutions"] = maps(r.pairs.best_involutions);
   return j.dump(indent);
 }
 
