@@ -194,10 +194,19 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
   });
   out.maps_scored = static_cast<long long>(rows.size());
 
+  // The identity scores exactly zero on every measure; left in, its gap to the
+  // next map would be "the first jump" and nothing else would ever pass. The
+  // curve is made of the other maps.
+  auto is_identity = [n](const Row& r) {
+    for (int i = 0; i < n; ++i)
+      if (r.image[i] != i) return false;
+    return true;
+  };
   auto column = [&](double Row::*field) {
     std::vector<double> v;
     v.reserve(rows.size());
-    for (const auto& r : rows) v.push_back(r.*field);
+    for (const auto& r : rows)
+      if (!is_identity(r)) v.push_back(r.*field);
     return AutomaticThreshold(std::move(v), options.threshold);
   };
   PairThresholds& t = out.thresholds;
