@@ -256,8 +256,9 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
     for (int i = 0; i < n; ++i) {
       const int j = m.image[i];
       if (j == i || claimed[i] || claimed[j]) continue;
-      // Only mutual pairs are reflection pairs.
+      // Only mutual pairs are reflection pairs, and only similar points pair.
       if (m.image[j] != i) continue;
+      if (options.pair_wks_threshold > 0 && dwks(i, j) >= options.pair_wks_threshold) continue;
       claimed[i] = claimed[j] = true;
       inv[i] = j;
       inv[j] = i;

@@ -194,6 +194,8 @@ const std::vector<Field>& Fields() {
     f.push_back(DoubleField("pairs.threshold.min_peak_fraction",
                             "gradient peak needed, as a fraction of the largest",
                             M(pairs.threshold.min_peak_fraction)));
+    f.push_back(DoubleField("pairs.pair_wks_threshold", "max WKS difference of a P1 pair (0: off)",
+                            M(pairs.pair_wks_threshold)));
     // 1.3 BuildConstraints.
     f.push_back(IntField("sdf_threshold.clusters", "k-means clusters of the SDF (4)",
                          M(sdf_threshold.clusters)));

@@ -12,7 +12,8 @@
 // symmetries like swapping only the front legs of a horse, Fig. 5). Their
 // non-fixed points give the symmetric pairs P1, their fixed points the
 // stationary points; a point claimed by two different partners keeps the one
-// of the lowest-distortion map.
+// of the lowest-distortion map. The identity is left out of the threshold
+// curves (its exact zeros would be the first jump).
 //
 // Thresholds are automatic (Fig. 6): sort the values of all maps, smooth the
 // sorted curve, and take the value at the first maximum of its gradient
@@ -46,6 +47,11 @@ struct EstablishPairsOptions {
   bool involutions_only = false;
   int max_points = 10;  // more points than this: involutions only (n! explodes)
   ThresholdOptions threshold;
+  // Beyond the paper: a pair (a, b) enters P1 only if delta(WKS(a), WKS(b)) is
+  // below this (the WKS filter the paper applies to the voted pairs, 0.15).
+  // A map-level average lets a dissimilar pair pass when the map's other
+  // points agree; <= 0 disables the check.
+  double pair_wks_threshold = 0.15;
 };
 
 struct PointMapScore {
