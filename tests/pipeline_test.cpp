@@ -1,0 +1,218 @@
+// Algorithm 1 stage by stage, and end to end, on mirror-built shapes whose
+// symmetry is known exactly (pcofm/shapes.h), bent near-isometrically.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcofm/bend.h"
+#include "pcofm/convert_map.h"
+#include "pcofm/evaluation.h"
+#include "pcofm/geodesics.h"
+#include "pcofm/pipeline.h"
+#include "pcofm/pointwise_map.h"
+#include "pcofm/shapes.h"
+
+namespace pcofm {
+namespace {
+
+// Small shapes, prepared once for all tests.
+struct Fixture {
+  GeneratedShape shape;
+  Mesh bent;
+  PreparedShape prepared;
+  Eigen::MatrixXd dist_to_truth;  // #V x #V geodesic distances (heat), for errors
+};
+
+DetectOptions SmallOptions() {
+  DetectOptions o;
+  o.basis.k = 60;
+  o.agd.num_sources = 80;
+  o.zoomout_start_k = 20;
+  return o;
+}
+
+const Fixture& Animal() {
+  static const Fixture* f = [] {
+    auto* x = new Fixture;
+    AnimalOptions ao;
+    ao.target_vertices = 2000;
+    x->shape = MakeMirrorAnimal(ao);
+    x->bent = BendNearIsometric(x->shape, {{"front_left_leg", 0.5}, {"tail", 0.6}, {"neck", 0.3}}).mesh;
+    x->prepared = PrepareShape(x->bent, SmallOptions());
+    return x;
+  }();
+  return *f;
+}
+
+const Fixture& Humanoid() {
+  static const Fixture* f = [] {
+    auto* x = new Fixture;
+    ShapeOptions so;
+    so.target_vertices = 2000;
+    x->shape = MakeMirrorHumanoid(so);
+    Bend elbow{"left_arm", 0.6};
+    elbow.joint = 1;
+    x->bent = BendNearIsometric(x->shape, {elbow, {"right_leg", 0.3}}).mesh;
+    x->prepared = PrepareShape(x->bent, SmallOptions());
+    return x;
+  }();
+  return *f;
+}
+
+// Fraction of vertices v whose image is within `tol` x max geodesic of truth[v].
+double FractionCorrect(const Fixture& f, const std::vector<int>& T, double tol) {
+  const Mesh& m = f.bent;
+  const HeatGeodesics heat(m.V, m.F);
+  const int n = m.num_vertices();
+  std::vector<int> sources;
+  for (int v = 0; v < n; ++v) sources.push_back(f.shape.symmetry[v]);
+  // Columns in batches to bound memory.
+  int good = 0;
+  const double D = f.prepared.max_geodesic_distance / f.prepared.scale;
+  for (int b = 0; b < n; b += 256) {
+    std::vector<int> chunk(sources.begin() + b, sources.begin() + std::min(n, b + 256));
+    const Eigen::MatrixXd d = heat.DistanceMatrix(chunk);
+    for (int i = 0; i < static_cast<int>(chunk.size()); ++i)
+      if (d(T[b + i], i) < tol * D) ++good;
+  }
+  return static_cast<double>(good) / n;
+}
+
+TEST(ExtractInvariantSet, IsMirrorSymmetricOnTheBentAnimal) {
+  const Fixture& f = Animal();
+  const PreparedShape& p = f.prepared;
+  const InvariantSet s = ExtractInvariantSet(p.V, p.F, p.agd.agd, p.max_geodesic_distance);
+  ASSERT_GE(s.points.size(), 5u);  // four feet and a head or tail at least
+  // Every point's mirror lies near another point of the set (T(V) = V).
+  const Eigen::MatrixXd d = p.heat->DistanceMatrix(s.points);
+  for (int v : s.points) {
+    const int mirror = f.shape.symmetry[p.cleaned.new_to_old[v]];
+    double nearest = 1e9;
+    for (size_t j = 0; j < s.points.size(); ++j)
+      nearest = std::min(nearest, d(p.cleaned.old_to_new[mirror], static_cast<Eigen::Index>(j)));
+    EXPECT_LT(nearest, 0.05 * p.max_geodesic_distance) << "point " << v;
+  }
+}
+
+TEST(DetectSymmetry, PairsElectorsAndVotesAreSymmetric) {
+  const Fixture& f = Animal();
+  const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
+  EXPECT_EQ(r.path, "pairs");
+  ASSERT_GE(r.pairs.pairs.size(), 2u);  // at least the two pairs of feet
+  const PreparedShape& p = f.prepared;
+  std::vector<int> ends;
+  for (const auto& [a, b] : r.pairs.pairs) ends.push_back(f.shape.symmetry[a]);
+  const Eigen::MatrixXd d = p.heat->DistanceMatrix([&] {
+    std::vector<int> v;
+    for (int e : ends) v.push_back(p.cleaned.old_to_new[e]);
+    return v;
+  }());
+  for (size_t i = 0; i < r.pairs.pairs.size(); ++i) {
+    const int b = p.cleaned.old_to_new[r.pairs.pairs[i].second];
+    EXPECT_LT(d(b, static_cast<Eigen::Index>(i)), 0.05 * p.max_geodesic_distance)
+        << "pair " << r.pairs.pairs[i].first << " " << r.pairs.pairs[i].second;
+  }
+  // Electors: most of them pair a point with (a neighbour of) its mirror.
+  int electors = 0, good = 0;
+  for (const auto& g : r.electors)
+    for (const auto& [a, b] : g.electors) {
+      ++electors;
+      const int ma = f.shape.symmetry[a];
+      if ((f.bent.V.row(ma) - f.bent.V.row(b)).norm() < 0.05 * r.max_geodesic_distance) ++good;
+    }
+  ASSERT_GT(electors, 0);
+  EXPECT_GT(static_cast<double>(good) / electors, 0.8);
+  // Voted pairs likewise.
+  int voted_good = 0;
+  for (const auto& q : r.voted_pairs) {
+    const int m = f.shape.symmetry[q.source];
+    if ((f.bent.V.row(m) - f.bent.V.row(q.target)).norm() < 0.07 * r.max_geodesic_distance)
+      ++voted_good;
+  }
+  if (!r.voted_pairs.empty())
+    EXPECT_GE(static_cast<double>(voted_good) / r.voted_pairs.size(), 0.8);
+}
+
+TEST(DetectSymmetry, BentAnimalAbove95Percent) {
+  const Fixture& f = Animal();
+  const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
+  EXPECT_TRUE(r.reliable);
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
+  EXPECT_GT(r.involution_rate, 0.9);
+}
+
+TEST(DetectSymmetry, BentHumanoidAbove95Percent) {
+  const Fixture& f = Humanoid();
+  const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
+  EXPECT_TRUE(r.reliable);
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
+}
+
+TEST(DetectSymmetry, PaperConfigurationAlsoWorks) {
+  const Fixture& f = Animal();
+  DetectOptions o = SmallOptions();
+  o.num_hypotheses = 1;
+  o.refine_zoomout = false;
+  const SymmetryResult r = DetectSymmetry(f.prepared, o);
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.05), 0.9);
+}
+
+TEST(ConvertMap, RecoversTheTruthFromItsFunctionalMap) {
+  const Fixture& f = Animal();
+  const PreparedShape& p = f.prepared;
+  const int n = static_cast<int>(p.V.rows());
+  std::vector<int> truth(n);
+  for (int v = 0; v < n; ++v)
+    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  const int k = 40;
+  const Eigen::MatrixXd C = PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, k);
+  const std::vector<int> fast = ConvertMap(C, p.basis, p.F, {});
+  PointwiseMapOptions exact;
+  exact.method = NearestNeighborMethod::kBruteForce;
+  const std::vector<int> brute = FunctionalToPointwise(C, p.basis.eigenvectors.leftCols(k), exact);
+  int agree = 0, near_truth = 0;
+  for (int v = 0; v < n; ++v) {
+    if (fast[v] == brute[v]) ++agree;
+    if ((p.V.row(fast[v]) - p.V.row(truth[v])).norm() < 0.03 * p.max_geodesic_distance) ++near_truth;
+  }
+  EXPECT_GT(static_cast<double>(agree) / n, 0.97);
+  EXPECT_GT(static_cast<double>(near_truth) / n, 0.95);
+}
+
+TEST(SampledZoomOut, UpsamplesATruncatedTrueMap) {
+  const Fixture& f = Animal();
+  const PreparedShape& p = f.prepared;
+  const int n = static_cast<int>(p.V.rows());
+  std::vector<int> truth(n);
+  for (int v = 0; v < n; ++v)
+    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  const Eigen::MatrixXd C60 = PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, 60);
+  SampledZoomOutOptions zo;
+  zo.num_samples = 1500;
+  const Eigen::MatrixXd C = SampledZoomOut(C60.topLeftCorner(15, 15), p.basis, 60, zo);
+  ASSERT_EQ(C.rows(), 60);
+  // Close to the true map's functional map on the leading block.
+  EXPECT_LT((C.topLeftCorner(30, 30) - C60.topLeftCorner(30, 30)).norm() /
+                C60.topLeftCorner(30, 30).norm(),
+            0.35);
+  const std::vector<int> T = ConvertMap(C, p.basis, p.F, {});
+  int good = 0;
+  for (int v = 0; v < n; ++v)
+    if ((p.V.row(T[v]) - p.V.row(truth[v])).norm() < 0.03 * p.max_geodesic_distance) ++good;
+  EXPECT_GT(static_cast<double>(good) / n, 0.9);
+}
+
+TEST(DetectSymmetry, DeterministicAcrossThreadCounts) {
+  const Fixture& f = Animal();
+  DetectOptions one = SmallOptions(), two = SmallOptions();
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const SymmetryResult a = DetectSymmetry(f.bent, one);
+  const SymmetryResult b = DetectSymmetry(f.bent, two);
+  EXPECT_EQ(a.vertex_map, b.vertex_map);
+  EXPECT_EQ(a.C2, b.C2);
+}
+
+}  // namespace
+}  // namespace pcofm
