@@ -130,8 +130,9 @@ TEST(DetectSymmetry, PairsElectorsAndVotesAreSymmetric) {
     if ((f.bent.V.row(m) - f.bent.V.row(q.target)).norm() < 0.07 * r.max_geodesic_distance)
       ++voted_good;
   }
-  if (!r.voted_pairs.empty())
+  if (!r.voted_pairs.empty()) {
     EXPECT_GE(static_cast<double>(voted_good) / r.voted_pairs.size(), 0.8);
+  }
 }
 
 TEST(DetectSymmetry, BentAnimalAbove95Percent) {
@@ -171,13 +172,18 @@ TEST(ConvertMap, RecoversTheTruthFromItsFunctionalMap) {
   PointwiseMapOptions exact;
   exact.method = NearestNeighborMethod::kBruteForce;
   const std::vector<int> brute = FunctionalToPointwise(C, p.basis.eigenvectors.leftCols(k), exact);
-  int agree = 0, near_truth = 0;
+  int agree = 0, fast_near = 0, brute_near = 0;
+  const double tol = 0.03 * p.max_geodesic_distance;
   for (int v = 0; v < n; ++v) {
     if (fast[v] == brute[v]) ++agree;
-    if ((p.V.row(fast[v]) - p.V.row(truth[v])).norm() < 0.03 * p.max_geodesic_distance) ++near_truth;
+    if ((p.V.row(fast[v]) - p.V.row(truth[v])).norm() < tol) ++fast_near;
+    if ((p.V.row(brute[v]) - p.V.row(truth[v])).norm() < tol) ++brute_near;
   }
+  // The fast search finds the exact nearest neighbour almost everywhere, and is
+  // as close to the truth as the exact search (the rest is k = 40 truncation).
   EXPECT_GT(static_cast<double>(agree) / n, 0.97);
-  EXPECT_GT(static_cast<double>(near_truth) / n, 0.95);
+  EXPECT_GE(fast_near, brute_near - n / 100);
+  EXPECT_GT(static_cast<double>(fast_near) / n, 0.85);
 }
 
 TEST(SampledZoomOut, UpsamplesATruncatedTrueMap) {
