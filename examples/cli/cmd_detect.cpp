@@ -49,8 +49,9 @@ options:
   --format FMT       input format (off, obj, ply, stl) whatever the extension
   --quiet            no progress on stderr
 
-exit status: 0 symmetry found; 3 no reliable symmetry (confidence < 0.5: only
-the report is written); 1 bad input or option (one line on stderr); 2 usage.
+exit status: 0 symmetry found; 3 no reliable symmetry found (confidence < 0.5;
+the outputs are still written, but do not trust the map); 1 bad input or option
+(one line on stderr, no output written); 2 usage.
 )";
 
 int RunDetect(const std::vector<std::string>& args) {
@@ -128,10 +129,9 @@ int RunDetect(const std::vector<std::string>& args) {
   SymmetryResult result = DetectSymmetry(mesh, options);
   result.timings.insert(result.timings.begin(), {"load", t_load});
 
-  // Outputs, all computed before any is written.
   const bool ok = result.reliable;
   ReportInput input{path, mesh.num_vertices(), mesh.num_faces()};
-  if (ok) {
+  {
     if (!out_map.empty()) SaveVertexMap(out_map, result.vertex_map);
     if (!out_ply.empty())
       SaveMesh(out_ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
