@@ -235,6 +235,11 @@ const std::vector<Field>& Fields() {
         DoubleField("region_weight", "weight of the initial regional columns", M(region_weight)));
     f.push_back(DoubleField("voted_region_weight", "weight of the voted regional columns",
                             M(voted_region_weight)));
+    f.push_back(DoubleField("orientation_weight",
+                            "weight of each orientation-reversing term (0: off)",
+                            M(orientation_weight)));
+    f.push_back(IntField("orientation_k", "leading block the orientation terms constrain",
+                         M(orientation_k)));
     f.push_back(ChoiceField<SolverType>(
         "solver.name", "Eq. 6 solver",
         {"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls", "ir", "zoomout"},

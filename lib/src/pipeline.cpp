@@ -15,6 +15,7 @@
 #include "pcofm/functional_map.h"
 #include "pcofm/geodesics.h"
 #include "pcofm/laplacian.h"
+#include "pcofm/orientation.h"
 #include "pcofm/pointwise_map.h"
 
 namespace pcofm {
@@ -97,10 +98,38 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
   return count ? sum / count / D : 0.0;
 }
 
+// Orientation-reversing terms ||C O_f + O_f C||^2 for a few symmetric
+// functions f (AGD, some HKS scales and WKS energies), on the leading block.
+std::vector<Eigen::MatrixXd> OrientationOperators(const PreparedShape& ctx,
+                                                  const DetectOptions& o) {
+  std::vector<Eigen::MatrixXd> ops;
+  if (!(o.orientation_weight > 0)) return ops;
+  const int k = ctx.basis.k();
+  const int ko = std::min(k, std::max(2, o.orientation_k));
+  std::vector<Eigen::VectorXd> fs;
+  fs.push_back(ctx.agd.agd);
+  for (double q : {0.15, 0.5, 0.85}) {
+    fs.push_back(ctx.hks.col(
+        std::min<Eigen::Index>(ctx.hks.cols() - 1, static_cast<Eigen::Index>(q * ctx.hks.cols()))));
+    fs.push_back(ctx.wks.col(
+        std::min<Eigen::Index>(ctx.wks.cols() - 1, static_cast<Eigen::Index>(q * ctx.wks.cols()))));
+  }
+  for (const auto& f : fs) {
+    Eigen::MatrixXd O = Eigen::MatrixXd::Zero(k, k);
+    O.topLeftCorner(ko, ko) = OrientationOperator(ctx.V, ctx.F, f, ctx.basis, ko);
+    ops.push_back(std::move(O));
+  }
+  return ops;
+}
+
 FunctionalMapProblem MakeProblem(const PreparedShape& ctx, const DetectOptions& o,
                                  const ConstraintColumns& descriptors,
-                                 const ConstraintColumns& regions) {
+                                 const ConstraintColumns& regions,
+                                 const std::vector<Eigen::MatrixXd>& orientation) {
   FunctionalMapProblem problem(ctx.basis.k());
+  for (size_t i = 0; i < orientation.size(); ++i)
+    problem.AddOperatorCommutativity("orientation_" + std::to_string(i), orientation[i],
+                                     -orientation[i], o.orientation_weight);
   problem.AddDescriptorTerm("descriptors", descriptors.A, descriptors.B, o.descriptor_weight);
   if (regions.size() > 0) problem.AddRegionTerm("regions", regions.A, regions.B, o.region_weight);
   // The commutativity term scaled so that lambda is relative to the descriptor
@@ -292,6 +321,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   }();
   SolverOptions solver = o.solver;
   solver.basis = &ctx.basis;
+  const std::vector<Eigen::MatrixXd> orientation = OrientationOperators(ctx, o);
 
   // --- 1.1 ExtractInvariantSet.
   clock.Start();
@@ -357,7 +387,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
     const int kh = std::min(k, std::max(2, o.hypothesis_k));
     for (auto& h : hyps) {
       const FunctionalMapProblem problem =
-          MakeProblem(ctx, o, descriptors, h.region_columns).Truncated(kh);
+          MakeProblem(ctx, o, descriptors, h.region_columns, orientation).Truncated(kh);
       const Eigen::MatrixXd C = OptimizeMap(problem, solver).C;
       h.score = SourceDistortion(ctx.agd, MapSources(C, ctx.basis.eigenvectors, S), D);
       result.hypothesis_scores.push_back(h.score);
@@ -365,12 +395,15 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
     clock.End("score_hypotheses");
   }
   if (!hyps.empty()) {
-    auto best = std::min_element(hyps.begin(), hyps.end(),
-                                 [](const Hypothesis& a, const Hypothesis& b) { return a.score < b.score; });
+    auto best = std::min_element(
+        hyps.begin(), hyps.end(),
+        [](const Hypothesis& a, const Hypothesis& b) { return a.score < b.score; });
     result.hypothesis = static_cast<int>(best - hyps.begin());
     std::iter_swap(hyps.begin(), best);
     hyps.resize(1);
-    hyps[0].C1 = OptimizeMap(MakeProblem(ctx, o, descriptors, hyps[0].region_columns), solver).C;
+    hyps[0].C1 =
+        OptimizeMap(MakeProblem(ctx, o, descriptors, hyps[0].region_columns, orientation), solver)
+            .C;
     clock.End("optimize_c1");
   }
 
@@ -412,7 +445,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
       voted_columns = RegionalConstraints(ctx.basis, voted, o.voted_disk_strips);
       clock.End("electors_voting");
     }
-    FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns);
+    FunctionalMapProblem problem = MakeProblem(ctx, o, descriptors, h.region_columns, orientation);
     if (voted_columns.size() > 0)
       problem.AddRegionTerm("voted_regions", voted_columns.A, voted_columns.B,
                             o.voted_region_weight);

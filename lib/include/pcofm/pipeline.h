@@ -80,16 +80,20 @@ struct DetectOptions {
   double descriptor_weight = 1.0;
   double region_weight = 1.0;
   double voted_region_weight = 1.0;
+  // Beyond the paper: orientation-reversing terms ||C O_f + O_f C||^2 (orientation.h)
+  // for AGD and three HKS and WKS columns, on the leading orientation_k block.
+  double orientation_weight = 0.0;
+  int orientation_k = 40;
   SolverOptions solver;  // ceres-lbfgs by default
 
   int num_hypotheses = 4;  // 1 = the paper's single union of ambiguous maps
-  int hypothesis_k = 30;            // basis size used to score the hypotheses
+  int hypothesis_k = 30;   // basis size used to score the hypotheses
   bool use_fallback = true;
   int min_pairs = 1;  // fewer pairs than this: fallback path
   bool refine_zoomout = true;
   int zoomout_start_k = 30;  // ZoomOut of C2 from this size up to basis.k
   int zoomout_step = 5;
-  int zoomout_samples = 2000;       // vertices the ZoomOut refinement works on
+  int zoomout_samples = 2000;     // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;  // ConvertMap searches parts in their partner part
   int num_threads = 2;            // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
