@@ -78,6 +78,9 @@ struct Method {
 void Paper(DetectOptions* o) {
   o->num_hypotheses = 1;
   o->refine_zoomout = false;
+  o->pairs.selection = PairSelection::kUnionOfAmbiguous;
+  o->pairs.pair_wks_threshold = 0;
+  o->pairs.pair_hks_threshold = 0;
 }
 
 std::vector<Method> AllMethods() {
@@ -302,7 +305,8 @@ void WriteSummary(const fs::path& out, const std::vector<json>& shapes,
   all["title"] = title;
   all["methods"] = method_names;
   all["shapes"] = shapes;
-  WriteFileAtomically((out / "results.json").string(), [&](std::ostream& os) { os << all.dump(1); });
+  WriteFileAtomically((out / "results.json").string(),
+                      [&](std::ostream& os) { os << all.dump(1); });
 }
 
 std::vector<json> ReadShapeResults(const fs::path& dir) {
@@ -388,15 +392,17 @@ int RunBench(const std::vector<std::string>& args) {
       }
     fs::create_directories(fs::path(out) / "shapes");
     for (const auto& s : shapes)
-      WriteFileAtomically((fs::path(out) / "shapes" / (s["name"].get<std::string>() + ".json")).string(),
-                          [&](std::ostream& os) { os << s.dump(1); });
+      WriteFileAtomically(
+          (fs::path(out) / "shapes" / (s["name"].get<std::string>() + ".json")).string(),
+          [&](std::ostream& os) { os << s.dump(1); });
     // Methods present in the merged results, in the order first seen.
     std::vector<std::string> present;
     for (const auto& s : shapes)
       for (auto it = s["methods"].begin(); it != s["methods"].end(); ++it)
         if (std::find(present.begin(), present.end(), it.key()) == present.end())
           present.push_back(it.key());
-    WriteSummary(out, shapes, present, "pcofm bench (merged from " + std::to_string(dirs.size()) + " runs)");
+    WriteSummary(out, shapes, present,
+                 "pcofm bench (merged from " + std::to_string(dirs.size()) + " runs)");
     std::cout << "merged " << shapes.size() << " shapes into " << out << "\n";
     return kExitOk;
   }
@@ -405,8 +411,8 @@ int RunBench(const std::vector<std::string>& args) {
   if (jobs < 1 || jobs > 64) throw Error("--jobs", "must be between 1 and 64");
   int shard_i = 0, shard_n = 1;
   if (!shard.empty()) {
-    if (std::sscanf(shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 || shard_i < 0 ||
-        shard_i >= shard_n)
+    if (std::sscanf(shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 ||
+        shard_i < 0 || shard_i >= shard_n)
       throw Error("--shard", "expected I/N with 0 <= I < N, got '" + shard + "'");
   }
   if (out.empty()) out = "bench-" + dataset + "-" + gt;
@@ -426,7 +432,8 @@ int RunBench(const std::vector<std::string>& args) {
     if (static_cast<int>(i % shard_n) != shard_i) continue;
     const auto& s = all[i];
     if (!only.empty() && std::find(only.begin(), only.end(), s.name) == only.end()) continue;
-    if (!classes.empty() && std::find(classes.begin(), classes.end(), s.shape_class) == classes.end())
+    if (!classes.empty() &&
+        std::find(classes.begin(), classes.end(), s.shape_class) == classes.end())
       continue;
     shapes.push_back(s);
   }
@@ -470,7 +477,10 @@ int RunBench(const std::vector<std::string>& args) {
           j["error"] = e.what();
           json m = json::object();
           for (const auto& name : method_names)
-            m[name] = {{"rate", 0.0}, {"mean_error", 1e3}, {"max_error", 1e3}, {"failed", true},
+            m[name] = {{"rate", 0.0},
+                       {"mean_error", 1e3},
+                       {"max_error", 1e3},
+                       {"failed", true},
                        {"errors", json::array()}};
           j["methods"] = m;
         }
@@ -486,7 +496,8 @@ int RunBench(const std::vector<std::string>& args) {
         std::fprintf(stderr, "[%3zu/%zu] %-12s", done, shapes.size(), s.name.c_str());
         for (const auto& name : method_names)
           if (j["methods"].contains(name))
-            std::fprintf(stderr, " %s %.3f", name.c_str(), j["methods"][name]["rate"].get<double>());
+            std::fprintf(stderr, " %s %.3f", name.c_str(),
+                         j["methods"][name]["rate"].get<double>());
         std::fprintf(stderr, "  (%.1f s)  elapsed %s  eta %s\n", j.value("total_seconds", 0.0),
                      FormatTime(el).c_str(), FormatTime(eta).c_str());
       }

@@ -249,10 +249,53 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
     out.best_involutions = std::move(inv);
   }
 
-  // Union of the ambiguous maps' pairs, best map first; conflicts keep the first claim.
   std::vector<int>& inv = out.involution;
   std::vector<bool> claimed(n, false);
+  if (options.selection == PairSelection::kLargestInvolution) {
+    // The involution with the most pairs among those whose every pair is
+    // descriptor-similar and whose mean distortion is bounded; fewest
+    // distortion breaks ties. Partial symmetries (one leg pair swapped) are
+    // near-isometries of the extremities too, often with less distortion than
+    // the full symmetry under deformation, so distortion alone cannot choose.
+    bool found = false;
+    int best_pairs = 0;
+    for (const auto& r : rows) {
+      if (r.dmean > options.max_mean_distortion) continue;
+      int pairs = 0;
+      bool ok = true;
+      for (int i = 0; i < n && ok; ++i) {
+        const int j = r.image[i];
+        if (r.image[j] != i) ok = false;  // not an involution
+        if (j > i) {
+          ++pairs;
+          if (options.pair_wks_threshold > 0 && dwks(i, j) >= options.pair_wks_threshold)
+            ok = false;
+          if (options.pair_hks_threshold > 0 && dhks(i, j) >= options.pair_hks_threshold)
+            ok = false;
+        }
+      }
+      if (!ok || pairs == 0) continue;
+      if (!found || pairs > best_pairs ||
+          (pairs == best_pairs && r.dmean < out.selected.mean_distortion)) {
+        out.selected = to_score(r);
+        found = true;
+        best_pairs = pairs;
+      }
+    }
+    if (found)
+      for (int i = 0; i < n; ++i) {
+        const int j = out.selected.image[i];
+        if (j <= i) continue;
+        claimed[i] = claimed[j] = true;
+        inv[i] = j;
+        inv[j] = i;
+        out.pairs.emplace_back(points[i], points[j]);
+      }
+  }
+  // The paper: union of the ambiguous maps' pairs, best map first; conflicts
+  // keep the first claim.
   for (const auto& m : out.ambiguous) {
+    if (options.selection != PairSelection::kUnionOfAmbiguous) break;
     for (int i = 0; i < n; ++i) {
       const int j = m.image[i];
       if (j == i || claimed[i] || claimed[j]) continue;
@@ -267,12 +310,13 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
   }
   // A point with no partner is stationary if it is equidistant from the two
   // points of every pair (an isometry fixing it must preserve those distances).
+  const double tolerance = std::max(t.max_distortion, out.selected.max_distortion);
   for (int i = 0; i < n; ++i) {
     if (claimed[i]) continue;
     bool ok = true;
     for (int a = 0; a < n && ok; ++a) {
       if (inv[a] <= a) continue;
-      if (std::abs(geodesic(i, a) - geodesic(i, inv[a])) > t.max_distortion) ok = false;
+      if (std::abs(geodesic(i, a) - geodesic(i, inv[a])) > tolerance) ok = false;
     }
     if (ok) out.stationary.push_back(points[i]);
   }

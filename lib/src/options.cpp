@@ -194,6 +194,15 @@ const std::vector<Field>& Fields() {
     f.push_back(DoubleField("pairs.threshold.min_peak_fraction",
                             "gradient peak needed, as a fraction of the largest",
                             M(pairs.threshold.min_peak_fraction)));
+    f.push_back(ChoiceField<PairSelection>(
+        "pairs.selection",
+        "largest: the largest similar involution; union: the paper's union of ambiguous maps",
+        {"largest", "union"}, {PairSelection::kLargestInvolution, PairSelection::kUnionOfAmbiguous},
+        M(pairs.selection)));
+    f.push_back(DoubleField("pairs.max_mean_distortion", "largest: bound on the involution's D_iso",
+                            M(pairs.max_mean_distortion)));
+    f.push_back(DoubleField("pairs.pair_hks_threshold", "max HKS difference of a P1 pair (0: off)",
+                            M(pairs.pair_hks_threshold)));
     f.push_back(DoubleField("pairs.pair_wks_threshold", "max WKS difference of a P1 pair (0: off)",
                             M(pairs.pair_wks_threshold)));
     // 1.3 BuildConstraints.

@@ -43,7 +43,19 @@ struct ThresholdOptions {
 // maximum of the smoothed gradient (values need not be sorted).
 double AutomaticThreshold(std::vector<double> values, const ThresholdOptions& options = {});
 
+enum class PairSelection {
+  kUnionOfAmbiguous,   // the paper: union of the pairs of every ambiguous map
+  kLargestInvolution,  // the involution with the most similar pairs within a distortion bound
+};
+
 struct EstablishPairsOptions {
+  PairSelection selection = PairSelection::kLargestInvolution;
+  // kLargestInvolution: bound on the involution's mean distortion D_iso (a
+  // fraction of the maximum geodesic distance). Deformation distorts a true
+  // symmetry by ~0.01-0.02; pairing a hand with a foot by ~0.1.
+  double max_mean_distortion = 0.04;
+  // ... and on the pairs' HKS difference (<= 0: off).
+  double pair_hks_threshold = 0.15;
   bool involutions_only = false;
   int max_points = 10;  // more points than this: involutions only (n! explodes)
   ThresholdOptions threshold;
@@ -75,7 +87,8 @@ struct SymmetricPairs {
       pairs;                    // P1 as vertex ids (a, b), a != b, each unordered pair once
   std::vector<int> stationary;  // vertex ids with T(v) = v
   std::vector<int> involution;  // over V (indices into V): the union as one map
-  std::vector<PointMapScore> ambiguous;         // the surviving maps, best (lowest D_iso) first
+  std::vector<PointMapScore> ambiguous;  // the surviving maps, best (lowest D_iso) first
+  PointMapScore selected;  // kLargestInvolution: the chosen involution (empty image if none)
   std::vector<PointMapScore> best_involutions;  // lowest-D_iso non-identity involutions (for
                                                 // hypotheses), best first
   PairThresholds thresholds;
