@@ -86,12 +86,12 @@ struct DetectOptions {
   int orientation_k = 40;
   SolverOptions solver;  // ceres-lbfgs by default
 
-  int num_hypotheses = 4;  // 1 = the paper's single union of ambiguous maps
+  int num_hypotheses = 1;  // 1 = the paper's single union of ambiguous maps
   int hypothesis_k = 30;   // basis size used to score the hypotheses
   bool use_fallback = true;
   int min_pairs = 1;  // fewer pairs than this: fallback path
   bool refine_zoomout = true;
-  int zoomout_start_k = 30;  // ZoomOut of C2 from this size up to basis.k
+  int zoomout_start_k = 10;  // ZoomOut of C2 from this size up to basis.k
   int zoomout_step = 5;
   int zoomout_samples = 2000;     // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;  // ConvertMap searches parts in their partner part
