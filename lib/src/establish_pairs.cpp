@@ -162,6 +162,9 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
       dwks(i, j) = DescriptorDifference(wks.row(i).transpose(), wks.row(j).transpose());
     }
 
+  out.hks_difference = dhks;
+  out.wks_difference = dwks;
+  out.geodesic = geodesic;
   struct Row {
     std::array<signed char, 16> image;
     double dmax, dmean, agd, hks, wks;

@@ -79,6 +79,18 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   };
   j["ambiguous_maps"] = maps(r.pairs.ambiguous);
   j["best_involutions"] = maps(r.pairs.best_involutions);
+  auto matrix = [](const Eigen::MatrixXd& m) {
+    json a = json::array();
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      json row = json::array();
+      for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+      a.push_back(row);
+    }
+    return a;
+  };
+  j["invariant_set_differences"] = {{"hks", matrix(r.pairs.hks_difference)},
+                                    {"wks", matrix(r.pairs.wks_difference)},
+                                    {"geodesic", matrix(r.pairs.geodesic)}};
   return j.dump(indent);
 }
 

@@ -93,6 +93,9 @@ struct SymmetricPairs {
                                                 // hypotheses), best first
   PairThresholds thresholds;
   long long maps_scored = 0;
+  // n x n over the invariant set: descriptor differences delta and normalised
+  // geodesic distances, for inspection.
+  Eigen::MatrixXd hks_difference, wks_difference, geodesic;
 };
 
 // points: the invariant set (vertex ids, n); geodesic: n x n distances between
