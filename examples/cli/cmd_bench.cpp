@@ -80,7 +80,6 @@ void Paper(DetectOptions* o) {
   o->refine_zoomout = false;
   o->pairs.selection = PairSelection::kUnionOfAmbiguous;
   o->pairs.pair_wks_threshold = 0;
-  o->pairs.pair_hks_threshold = 0;
 }
 
 std::vector<Method> AllMethods() {

@@ -39,7 +39,8 @@ std::vector<BenchmarkShape> ListBenchmarkShapes(const std::string& data_dir,
     const std::string file = entry.path().filename().string();
     std::string stem;
     for (const char* ext : {".off.xz", ".off"})
-      if (file.size() > std::strlen(ext) && file.compare(file.size() - std::strlen(ext), std::string::npos, ext) == 0) {
+      if (file.size() > std::strlen(ext) &&
+          file.compare(file.size() - std::strlen(ext), std::string::npos, ext) == 0) {
         stem = file.substr(0, file.size() - std::strlen(ext));
         break;
       }
@@ -52,11 +53,13 @@ std::vector<BenchmarkShape> ListBenchmarkShapes(const std::string& data_dir,
       s.pairs_path = (dir / "kim.pairs").string();
     } else {
       s.shape_class = SplitName(stem).first;
-      s.pairs_path = (dir / (ground_truth == "u" ? "symmetry" : "kim") / (s.shape_class + ".pairs")).string();
+      s.pairs_path =
+          (dir / (ground_truth == "u" ? "symmetry" : "kim") / (s.shape_class + ".pairs")).string();
     }
     if (!fs::exists(s.pairs_path, ec)) continue;
     // A plain .off next to the .off.xz: keep one.
-    if (std::any_of(shapes.begin(), shapes.end(), [&](const BenchmarkShape& o) { return o.name == s.name; }))
+    if (std::any_of(shapes.begin(), shapes.end(),
+                    [&](const BenchmarkShape& o) { return o.name == s.name; }))
       continue;
     shapes.push_back(std::move(s));
   }

@@ -11,8 +11,8 @@
 
 namespace pcofm {
 
-std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis, const Eigen::MatrixXi& F,
-                            const std::vector<RegionPair>& regions,
+std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
+                            const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
                             const ConvertMapOptions& options) {
   const int k = static_cast<int>(C.rows());
   if (C.cols() != k || k > basis.k()) throw Error("C", "must be square and at most the basis size");
@@ -27,7 +27,8 @@ std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis, c
   auto run = [&](const std::vector<int>& sources, const std::vector<int>& targets) {
     if (sources.empty() || targets.empty()) return;
     internal::RowMatrix q(static_cast<Eigen::Index>(sources.size()), k);
-    for (size_t i = 0; i < sources.size(); ++i) q.row(static_cast<Eigen::Index>(i)) = Q.row(sources[i]);
+    for (size_t i = 0; i < sources.size(); ++i)
+      q.row(static_cast<Eigen::Index>(i)) = Q.row(sources[i]);
     const std::vector<int> r = search.Nearest(q, targets);
     for (size_t i = 0; i < sources.size(); ++i) T[sources[i]] = r[i];
   };

@@ -59,6 +59,17 @@ void ForEachMap(int n, bool involutions_only,
 
 }  // namespace
 
+bool SimilarPair(const Eigen::MatrixXd& d, int i, int j, const EstablishPairsOptions& options) {
+  if (options.pair_wks_threshold <= 0) return true;
+  if (d(i, j) < options.pair_wks_threshold) return true;
+  if (d(i, j) >= options.pair_wks_max) return false;
+  for (Eigen::Index x = 0; x < d.rows(); ++x) {
+    if (x != i && x != j && d(i, x) < d(i, j)) return false;
+    if (x != i && x != j && d(j, x) < d(i, j)) return false;
+  }
+  return true;
+}
+
 double DescriptorDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double s = std::max(a.norm(), b.norm());
   return s > 0 ? (a - b).norm() / s : 0.0;
@@ -271,10 +282,7 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
         if (r.image[j] != i) ok = false;  // not an involution
         if (j > i) {
           ++pairs;
-          if (options.pair_wks_threshold > 0 && dwks(i, j) >= options.pair_wks_threshold)
-            ok = false;
-          if (options.pair_hks_threshold > 0 && dhks(i, j) >= options.pair_hks_threshold)
-            ok = false;
+          if (!SimilarPair(dwks, i, j, options)) ok = false;
         }
       }
       if (!ok || pairs == 0) continue;
@@ -304,7 +312,7 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
       if (j == i || claimed[i] || claimed[j]) continue;
       // Only mutual pairs are reflection pairs, and only similar points pair.
       if (m.image[j] != i) continue;
-      if (options.pair_wks_threshold > 0 && dwks(i, j) >= options.pair_wks_threshold) continue;
+      if (!SimilarPair(dwks, i, j, options)) continue;
       claimed[i] = claimed[j] = true;
       inv[i] = j;
       inv[j] = i;

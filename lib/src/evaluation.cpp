@@ -78,8 +78,8 @@ MapEvaluator::MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   std::vector<int> targets;
   for (const auto& [u, v] : pairs) {
     if (u < 0 || u >= n || v < 0 || v >= n)
-      throw Error("pairs", "vertex index out of range for a mesh of " + std::to_string(n) +
-                               " vertices");
+      throw Error("pairs",
+                  "vertex index out of range for a mesh of " + std::to_string(n) + " vertices");
     targets.push_back(v);
   }
   eps_ = std::sqrt((area > 0 ? area : SurfaceArea(V, F)) / (20.0 * M_PI));

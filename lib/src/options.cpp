@@ -201,8 +201,10 @@ const std::vector<Field>& Fields() {
         M(pairs.selection)));
     f.push_back(DoubleField("pairs.max_mean_distortion", "largest: bound on the involution's D_iso",
                             M(pairs.max_mean_distortion)));
-    f.push_back(DoubleField("pairs.pair_hks_threshold", "max HKS difference of a P1 pair (0: off)",
-                            M(pairs.pair_hks_threshold)));
+    f.push_back(
+        DoubleField("pairs.pair_wks_max",
+                    "P1 pairs between the threshold and this must be mutual best WKS matches",
+                    M(pairs.pair_wks_max)));
     f.push_back(DoubleField("pairs.pair_wks_threshold", "max WKS difference of a P1 pair (0: off)",
                             M(pairs.pair_wks_threshold)));
     // 1.3 BuildConstraints.

@@ -141,16 +141,14 @@ FunctionalMapProblem MakeProblem(const PreparedShape& ctx, const DetectOptions& 
 
 // Pairs and stationary points of an involution over the invariant set.
 void InvolutionPairs(const std::vector<int>& points, std::vector<int> inv,
-                     const Eigen::MatrixXd& geodesic, double tolerance, const Eigen::MatrixXd& wks,
-                     double wks_threshold, std::vector<std::pair<int, int>>* pairs,
-                     std::vector<int>* stationary) {
+                     const Eigen::MatrixXd& geodesic, double tolerance,
+                     const Eigen::MatrixXd& wks_difference, const EstablishPairsOptions& options,
+                     std::vector<std::pair<int, int>>* pairs, std::vector<int>* stationary) {
   const int n = static_cast<int>(points.size());
   for (int i = 0; i < n; ++i) {
     const int j = inv[i];
     if (j <= i) continue;
-    if (wks_threshold > 0 &&
-        DescriptorDifference(wks.row(points[i]).transpose(), wks.row(points[j]).transpose()) >=
-            wks_threshold) {
+    if (!SimilarPair(wks_difference, i, j, options)) {
       inv[i] = inv[j] = -1;  // dissimilar: neither paired nor stationary
       continue;
     }
@@ -364,8 +362,8 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   std::vector<Hypothesis> hyps;
   for (const auto& inv : involutions) {
     Hypothesis h;
-    InvolutionPairs(pts, inv, G, P1.thresholds.max_distortion, ctx.wks, o.pairs.pair_wks_threshold,
-                    &h.pairs, &h.stationary);
+    InvolutionPairs(pts, inv, G, P1.thresholds.max_distortion, P1.wks_difference, o.pairs, &h.pairs,
+                    &h.stationary);
     if (static_cast<int>(h.pairs.size()) < o.min_pairs) continue;
     for (const auto& [a, b] : h.pairs)
       h.regions.push_back(

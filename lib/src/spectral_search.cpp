@@ -58,7 +58,8 @@ SpectralSearch::SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F,
   for (size_t i = 0; i < edges.size(); ++i) neighbors_[i] = edges[i].second;
 }
 
-std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries, const std::vector<int>& targets_in) const {
+std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries,
+                                         const std::vector<int>& targets_in) const {
   const int n = static_cast<int>(points_.rows());
   const int k = static_cast<int>(points_.cols());
   std::vector<int> targets = targets_in;
@@ -77,7 +78,8 @@ std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries, const std::ve
     for (int d = 0; d < dim; ++d) packed.data[i * dim + d] = points_(targets[i], d);
   Tree tree(dim, packed, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
-  const int want = static_cast<int>(std::min<size_t>(std::max(1, options_.candidates), targets.size()));
+  const int want =
+      static_cast<int>(std::min<size_t>(std::max(1, options_.candidates), targets.size()));
   const Eigen::Index m = queries.rows();
   std::vector<int> out(static_cast<size_t>(m));
   auto work = [&](Eigen::Index begin, Eigen::Index end) {
@@ -111,7 +113,8 @@ std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries, const std::ve
       out[static_cast<size_t>(q)] = best;
     }
   };
-  const int threads = std::max(1, std::min<int>(options_.num_threads, static_cast<int>(m / 4000) + 1));
+  const int threads =
+      std::max(1, std::min<int>(options_.num_threads, static_cast<int>(m / 4000) + 1));
   if (threads <= 1) {
     work(0, m);
   } else {

@@ -54,16 +54,18 @@ struct EstablishPairsOptions {
   // fraction of the maximum geodesic distance). Deformation distorts a true
   // symmetry by ~0.01-0.02; pairing a hand with a foot by ~0.1.
   double max_mean_distortion = 0.04;
-  // ... and on the pairs' HKS difference (<= 0: off).
-  double pair_hks_threshold = 0.15;
   bool involutions_only = false;
   int max_points = 10;  // more points than this: involutions only (n! explodes)
   ThresholdOptions threshold;
-  // Beyond the paper: a pair (a, b) enters P1 only if delta(WKS(a), WKS(b)) is
-  // below this (the WKS filter the paper applies to the voted pairs, 0.15).
-  // A map-level average lets a dissimilar pair pass when the map's other
-  // points agree; <= 0 disables the check.
+  // Beyond the paper: a pair (a, b) enters P1 only if its points look alike:
+  // delta(WKS(a), WKS(b)) below pair_wks_threshold (0.15, the WKS filter the
+  // paper applies to the voted pairs), or below pair_wks_max with a and b each
+  // other's most similar point of the set (limbs in different poses - an open
+  // and a closed hand - differ more than 0.15, yet still match each other
+  // best). A map-level average would let one dissimilar pair pass when the
+  // map's other points agree. pair_wks_threshold <= 0 disables the check.
   double pair_wks_threshold = 0.15;
+  double pair_wks_max = 0.5;
 };
 
 struct PointMapScore {
@@ -110,6 +112,10 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
 PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd& geodesic,
                             const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
                             const Eigen::MatrixXd& wks);
+
+// The pair test above, on the n x n WKS differences of the invariant set.
+bool SimilarPair(const Eigen::MatrixXd& wks_difference, int i, int j,
+                 const EstablishPairsOptions& options);
 
 // delta(a, b) = ||a - b|| / max(||a||, ||b||), 0 if both are zero.
 double DescriptorDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
