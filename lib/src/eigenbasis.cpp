@@ -9,6 +9,7 @@
 #include <Spectra/SymEigsSolver.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <Eigen/QR>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -72,6 +73,16 @@ class DeflatedOp {
   const Eigen::MatrixXd& Z_;
   mutable Eigen::VectorXd h_;
 };
+
+// Number of eigenvalues of W x = lambda B x below `shift` (Sylvester's law of
+// inertia: the negative pivots of LDL^T of W - shift B, which has the same inertia
+// as B^{-1/2} W B^{-1/2} - shift). -1 if the factorisation meets a zero pivot.
+int CountEigenvaluesBelow(const SpMat& W, const SpMat& B, double shift) {
+  const SpMat A = W - shift * B;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return -1;
+  return static_cast<int>((ldlt.vectorD().array() < 0).count());
+}
 
 template <typename Solver>
 void RunSolver(Solver& eigs, const EigenbasisOptions& options, Eigenbasis* out) {
@@ -186,27 +197,35 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
       Eigen::MatrixXd Z = eigs.eigenvectors();
       // Single-vector Lanczos can miss copies of a repeated eigenvalue (on the
       // icosphere it finds 4 of the 5 eigenvectors at l(l+1) = 30 with k = 36).
-      // Search the complement of what was found; merge anything that belongs
-      // to the k smallest and search again.
+      // Sylvester's law of inertia counts the eigenvalues below a shift s just
+      // under the largest one found (the negative pivots of LDL^T of W - s B);
+      // only if that count exceeds what was found, search the complement of the
+      // found eigenvectors with a small deflated Lanczos run, merge, and repeat.
       for (int round = 0; options.check_multiplicity && round < 16; ++round) {
-        // Three eigenpairs a round in a subspace of 15: enough to resolve a
-        // missing copy next to a tight cluster (one at a time can converge to
-        // the cluster's neighbour instead), and about 50 operator applications.
-        const int p = static_cast<int>(std::min<Eigen::Index>(3, n - k - 1));
-        const int q = static_cast<int>(std::min<Eigen::Index>(n - k, 15));
+        const Eigen::VectorXd lambda = (1.0 / nu.array() + sigma).matrix();
+        const double top = lambda.maxCoeff();
+        const double shift = top - 1e-6 * std::abs(top);
+        const int expected = static_cast<int>((lambda.array() < shift).count());
+        const int below = CountEigenvaluesBelow(W, B, shift);
+        out.inertia_checks += 1;
+        VLOG(1) << "multiplicity check: " << below << " eigenvalues below " << shift << ", "
+                << expected << " found";
+        if (below >= 0 && below <= expected) break;
+        const int missing = below < 0 ? 1 : below - expected;
+        const int p = static_cast<int>(std::min<Eigen::Index>(std::max(3, missing + 1), n - k - 1));
+        const int q = static_cast<int>(std::min<Eigen::Index>(n - k, std::max(15, 3 * p + 6)));
         if (p < 1 || q <= p) break;
         DeflatedOp dop(op, Z);
         Spectra::SymEigsSolver<DeflatedOp> extra(dop, p, q);
         Eigenbasis tmp;
         RunSolver(extra, options, &tmp);
         out.operations += tmp.operations;
-        VLOG(1) << "multiplicity check round " << round << ": " << tmp.operations << " ops";
         const Eigen::VectorXd nu_extra = extra.eigenvalues();
         const double nu_min = nu.minCoeff();
         int found = 0;
         for (int j = 0; j < p; ++j) found += nu_extra(j) > nu_min * (1 + 1e-12);
-        VLOG(2) << "round " << round << " extra lambda " << 1.0 / nu_extra(0) + sigma
-                << " current max lambda " << 1.0 / nu_min + sigma;
+        VLOG(1) << "multiplicity check round " << round << ": " << tmp.operations << " ops, "
+                << found << " eigenpairs recovered";
         if (found == 0) break;
         // Merge, keep the k largest nu (smallest lambda), re-orthonormalise.
         Eigen::VectorXd all_nu(k + found);

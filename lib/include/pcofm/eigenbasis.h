@@ -43,9 +43,11 @@ struct EigenbasisOptions {
   // 4 pi r^2), this keeps |sigma| far below lambda_1 at any scale and resolution.
   double sigma = 0.0;
   // Single-vector Lanczos can miss copies of a repeated eigenvalue (exact
-  // symmetries: the icosphere). With check_multiplicity, a second small Lanczos
-  // run on the complement of the found eigenvectors looks for eigenvalues below
-  // the k-th; any found are merged and the search repeats. Not done for kSparseLU
+  // symmetries: the icosphere). With check_multiplicity, Sylvester's law of
+  // inertia (one extra LDL^T factorisation of W - s B, s just below the largest
+  // eigenvalue found) counts the eigenvalues below s; if that count exceeds what
+  // was found, a small Lanczos run on the complement of the found eigenvectors
+  // recovers the missing ones, and the check repeats. Not done for kSparseLU
   // (the unmodified Spectra reference).
   bool check_multiplicity = true;
 };
@@ -56,11 +58,12 @@ struct Eigenbasis {
   Eigen::VectorXd weights;       // #V
 
   // Diagnostics of the solve that produced the basis.
-  double sigma = 0;    // the shift used
-  int ncv = 0;         // the Lanczos subspace size used
-  int iterations = 0;  // Lanczos restarts
-  int operations = 0;  // applications of (W - sigma B)^{-1}
-  int merged = 0;      // eigenpairs recovered by check_multiplicity
+  double sigma = 0;        // the shift used
+  int ncv = 0;             // the Lanczos subspace size used
+  int iterations = 0;      // Lanczos restarts
+  int operations = 0;      // applications of (W - sigma B)^{-1}
+  int merged = 0;          // eigenpairs recovered by check_multiplicity
+  int inertia_checks = 0;  // inertia counts (LDL^T factorisations) made by check_multiplicity
 
   int k() const { return static_cast<int>(eigenvalues.size()); }
   // Coefficients of the columns of f (#V x m) in the first `k` basis functions (k x m).
