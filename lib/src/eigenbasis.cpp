@@ -153,7 +153,7 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
   const int k = options.k;
   const int ncv = options.ncv != 0
                       ? options.ncv
-                      : static_cast<int>(std::min<Eigen::Index>(n, std::max(2 * k + 1, 20)));
+                      : static_cast<int>(std::min<Eigen::Index>(n, std::max((5 * k + 1) / 2, 20)));
   out.sigma = sigma;
   out.ncv = ncv;
 

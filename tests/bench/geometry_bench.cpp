@@ -117,8 +117,11 @@ BENCHMARK(BM_Eigenbasis)
     ->Args({0, 0, 0, 0})
     ->Args({1, 0, 0, 1})
     ->Args({0, 150, 0, 1})
+    ->Args({0, 225, 0, 1})
     ->Args({0, 250, 0, 1})
+    ->Args({0, 275, 0, 1})
     ->Args({0, 300, 0, 1})
+    ->Args({1, 250, 0, 1})
     ->Args({2, 0, 1, 0})  // W phi = lambda phi, reference and default
     ->Args({0, 0, 1, 1})
     ->Apply(Configure);

@@ -3,7 +3,16 @@
 // Solves W phi_i = lambda_i B phi_i for the k smallest eigenvalues with Spectra's
 // shift-invert Lanczos (sigma slightly below zero, so W - sigma B is positive
 // definite), where B = diag(M) (kLumpedMass, the default) or B = I (kNone, the
-// paper's variant). Output:
+// paper's variant). With kCholmod / kSimplicialLDLT the generalised problem is
+// solved as the standard one for D^-1 W D^-1 (D = B^1/2), whose shift-inverted
+// operator is D (W - sigma B)^-1 D: Lanczos then needs no B inner products, and
+// phi = D^-1 z is B-orthonormal. kSparseLU is Spectra's own generalised
+// SymGEigsShiftSolver with SymShiftInvert, unchanged, as the reference.
+// Lumped mass is the default: its eigenvalues approximate the continuous
+// Laplace-Beltrami ones at any resolution (l(l+1)/r^2 on a sphere), whereas W's
+// own eigenvalues scale with the vertex areas (4x smaller for each icosphere
+// subdivision), so bases and descriptors of two meshes of one shape agree only
+// with the mass. Output:
 //   eigenvalues   k, ascending, eigenvalues(0) ~ 0
 //   eigenvectors  #V x k, B-orthonormal: Phi^T B Phi = I
 //   weights       #V, the diagonal of B (M or ones): the inner product used to
@@ -25,17 +34,23 @@ enum class LaplacianNormalization {
   kNone,        // W phi = lambda phi (the paper: cotangent weights without area normalisation)
 };
 
+// On TOSCA michael0 (k = 100) the factorisation is a small part of the time; the
+// Lanczos work (re-orthogonalisation against up to ncv vectors of 52k entries,
+// memory bound) dominates. SimplicialLDLT factors and solves fastest on these
+// meshes (small supernodes), so it is the default; see docs/geometry.md.
 enum class ShiftInvertSolver {
   kCholmod,         // CHOLMOD supernodal Cholesky of W - sigma B
-  kSimplicialLDLT,  // Eigen::SimplicialLDLT
+  kSimplicialLDLT,  // Eigen::SimplicialLDLT of W - sigma B (the default)
   kSparseLU,        // Spectra's default SymShiftInvert (Eigen::SparseLU), the reference
 };
 
 struct EigenbasisOptions {
   int k = 100;
   LaplacianNormalization normalization = LaplacianNormalization::kLumpedMass;
-  ShiftInvertSolver solver = ShiftInvertSolver::kCholmod;
-  int ncv = 0;                // Lanczos subspace size, k < ncv <= #V; 0 = automatic
+  ShiftInvertSolver solver = ShiftInvertSolver::kSimplicialLDLT;
+  // Lanczos subspace size, k < ncv <= #V; 0 = automatic: max(20, 2.5 k), the
+  // fastest measured for k = 100 (one restart; 2k + 1 needs two, 1.5k five).
+  int ncv = 0;
   double tolerance = 1e-10;   // Spectra's relative residual tolerance
   int max_iterations = 1000;  // Lanczos restarts
   // Shift sigma < 0; 0 = automatic, sigma = -1e-3 / trace(B). Since lambda_1 is of
