@@ -9,8 +9,8 @@
 //    turns negative across non-Delaunay edges must not reverse X), then the
 //    Poisson problem W phi = div X
 //    (regularised as (W + 1e-6/area M) phi = div X), phi shifted so that its mean
-//    over the sources is 0 and clamped at 0. The two Cholesky factorisations are
-//    made once in the constructor and reused by every query, from any thread;
+//    over the sources of each connected component is 0 and clamped at 0. The two Cholesky
+//    factorisations are made once in the constructor and reused by every query, from any thread;
 //    DistanceMatrix solves many sources at once (multi right-hand side batches,
 //    spread over up to 2 threads; results do not depend on the thread count).
 //    With intrinsic_delaunay the operators are built on the intrinsic Delaunay
@@ -19,13 +19,17 @@
 //    natural (Neumann) condition. backend = kCgal wraps CGAL's Heat_method_3 instead
 //    (CGAL's time step, the squared mean edge length; one source set per solve, no
 //    batching), for comparison.
-//    Defaults, from the exact-distance comparison in docs/geometry.md: intrinsic
-//    Delaunay on (without it the mean error on TOSCA david0 is 13%, with it 1.7%),
-//    and h the RMS rather than the mean edge length (TOSCA meshes mix 0.02- and
-//    2.7-unit edges; with the mean, t is too short for the coarse parts: mean
-//    relative error over 10 TOSCA/SCAPE meshes 2.1% with the mean, 1.5% with RMS).
+//    Defaults, from the exact-distance comparison in docs/geometry.md (mean
+//    relative error against exact distances, 10 TOSCA/SCAPE meshes): intrinsic
+//    Delaunay on, and h the RMS rather than the mean edge length (TOSCA meshes mix
+//    0.02- and 2.7-unit edges, and with the mean, t is too short for the coarse
+//    parts). Errors: 1.45% with the defaults; 2.1% with the mean edge length;
+//    6.2% with neither (CGAL's Direct mode, same numbers); Dijkstra 5.2%.
 //  - ExactGeodesicDistances: CGAL Surface_mesh_shortest_path (Xin-Wang / MMP),
-//    exact polyhedral distances, for a few sources.
+//    exact polyhedral distances, for a few sources (about 6 s per source on a
+//    52k-vertex mesh). Non-manifold vertices are cut into one copy per fan for
+//    CGAL, and paths through them are restored exactly (one extra solve per such
+//    vertex, up to 64 of them).
 // Distances are in mesh units; unreachable vertices (other components) get +inf.
 //
 // Regions: GeodesicDisk is {x : d(x) < radius}; GeodesicStrips cuts a disk into
