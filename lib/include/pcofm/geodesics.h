@@ -7,13 +7,13 @@
 //    (M + t W) u = delta_sources for t = time_factor * h^2, h the root mean square
 //    edge length, X = -grad |u| / |grad |u|| per face (|u| as CGAL does: heat that
 //    turns negative across non-Delaunay edges must not reverse X), then the
-//    Poisson problem W phi = div X
-//    (regularised as (W + 1e-6/area M) phi = div X), phi shifted so that its mean
-//    over the sources of each connected component is 0 and clamped at 0. The two Cholesky
-//    factorisations are made once in the constructor and reused by every query, from any thread;
-//    DistanceMatrix solves many sources at once (multi right-hand side batches,
-//    spread over up to 2 threads; results do not depend on the thread count).
-//    With intrinsic_delaunay the operators are built on the intrinsic Delaunay
+//    Poisson problem W phi = div X (regularised as (W + 1e-6/area M) phi = div X),
+//    phi shifted so that its mean over the sources of each connected component is
+//    0, and clamped at 0. The two Cholesky factorisations are made once in the
+//    constructor and reused by every query, from any thread; DistanceMatrix
+//    solves many sources at once (multi right-hand side batches, spread over up
+//    to 2 threads; results do not depend on the thread count). With
+//    intrinsic_delaunay the operators are built on the intrinsic Delaunay
 //    triangulation (edge flips on edge lengths, as CGAL's Intrinsic_Delaunay mode),
 //    more accurate on meshes with obtuse or needle triangles. Boundaries get the
 //    natural (Neumann) condition. backend = kCgal wraps CGAL's Heat_method_3 instead
