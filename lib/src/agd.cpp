@@ -14,6 +14,8 @@ AgdResult AverageGeodesicDistance(const Eigen::MatrixXd& V, const Eigen::MatrixX
   const int n = static_cast<int>(V.rows());
   if (options.num_sources < 1 || options.num_sources > n)
     throw Error("num_sources", "source count must be between 1 and the number of vertices");
+  internal::CheckAllocation(n, options.num_sources,
+                            options.method == GeodesicMethod::kDijkstra ? 4 : 12, "num_sources");
   AgdResult r;
   // The samples always come from (pruned) Dijkstra farthest-point sampling: cheap,
   // and the choice of samples barely depends on the metric. The distance columns

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "mesh_checks.h"
 #include "pcofm/error.h"
 #include "pcofm/laplacian.h"
 #include "sparse_cholesky.h"
@@ -156,6 +157,7 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
                       : static_cast<int>(std::min<Eigen::Index>(n, std::max((5 * k + 1) / 2, 20)));
   out.sigma = sigma;
   out.ncv = ncv;
+  internal::CheckAllocation(n, 2LL * ncv, sizeof(double), "k");
 
   SpMat B(n, n);
   B.reserve(Eigen::VectorXi::Constant(n, 1));

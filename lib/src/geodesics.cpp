@@ -274,6 +274,7 @@ Eigen::MatrixXd HeatGeodesics::DistanceMatrix(const std::vector<int>& sources) c
   for (int s : sources)
     if (!impl_->referenced[s]) throw Error("sources", "source vertex belongs to no face");
   const int m = static_cast<int>(sources.size());
+  internal::CheckAllocation(impl_->n, m, sizeof(double), "sources");
   Eigen::MatrixXd D(impl_->n, m);
   if (impl_->mesh) {
     for (int j = 0; j < m; ++j) D.col(j) = impl_->SolveCgal({sources[j]});
@@ -312,6 +313,7 @@ Eigen::MatrixXd ExactGeodesicDistances(const Eigen::MatrixXd& V, const Eigen::Ma
   using Traits = CGAL::Surface_mesh_shortest_path_traits<internal::CgalKernel, internal::CgalMesh>;
   using ShortestPath = CGAL::Surface_mesh_shortest_path<Traits>;
   const int n = static_cast<int>(V.rows()), m = static_cast<int>(sources.size());
+  internal::CheckAllocation(n, m, sizeof(double), "sources");
 
   // Distances on the CGAL mesh, where non-manifold vertices are cut into one
   // copy per fan; a vertex's distance is the minimum over its copies.
@@ -386,6 +388,7 @@ std::vector<int> FarthestPointSampling(const Eigen::MatrixXd& V, const Eigen::Ma
     throw Error("count", "sample count must be between 1 and the number of vertices");
   if (options.first < -1 || options.first >= n) throw Error("first", "vertex index out of range");
   const int count = options.count;
+  if (distances) internal::CheckAllocation(n, count, sizeof(double), "count");
   std::vector<int> samples;
   samples.reserve(static_cast<size_t>(count));
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <mutex>
@@ -25,6 +26,15 @@ void CheckVertexIndices(const std::vector<int>& indices, int num_vertices, const
   if (require_nonempty && indices.empty()) throw Error(name, "at least one vertex is needed");
   for (int i : indices)
     if (i < 0 || i >= num_vertices) throw Error(name, "vertex index out of range");
+}
+
+void CheckAllocation(long long rows, long long cols, int bytes, const std::string& subject) {
+  const double gib = static_cast<double>(rows) * static_cast<double>(cols) * bytes / (1 << 30);
+  if (gib > 8.0) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "request needs %.0f GiB (limit 8 GiB)", gib);
+    throw Error(subject, buf);
+  }
 }
 
 int NumThreads() {

@@ -18,6 +18,10 @@ void CheckTriangleMesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 void CheckVertexIndices(const std::vector<int>& indices, int num_vertices, const std::string& name,
                         bool require_nonempty = true);
 
+// \throw pcofm::Error(subject, problem) if a rows x cols array of `bytes` per
+// entry would exceed 8 GiB: requests that large are mistakes, not work.
+void CheckAllocation(long long rows, long long cols, int bytes, const std::string& subject);
+
 // Number of worker threads the geometry stages use: min(2, hardware threads),
 // overridden by the environment variable PCOFM_THREADS (>= 1). Results never
 // depend on it: work is split into fixed chunks whatever the thread count.
