@@ -112,18 +112,16 @@ void BM_Eigenbasis(benchmark::State& state) {
 }
 BENCHMARK(BM_Eigenbasis)
     ->ArgNames({"solver", "ncv", "norm", "check"})
-    ->Args({2, 0, 0, 0})  // the reference: Spectra's SymShiftInvert (SparseLU)
-    ->Args({0, 0, 0, 1})  // the default
-    ->Args({0, 0, 0, 0})
-    ->Args({1, 0, 0, 1})
-    ->Args({0, 150, 0, 1})
-    ->Args({0, 225, 0, 1})
-    ->Args({0, 250, 0, 1})
-    ->Args({0, 275, 0, 1})
-    ->Args({0, 300, 0, 1})
-    ->Args({1, 250, 0, 1})
-    ->Args({2, 0, 1, 0})  // W phi = lambda phi, reference and default
-    ->Args({0, 0, 1, 1})
+    ->Args({2, 201, 0, 0})  // the reference: Spectra's SymShiftInvert (SparseLU), ncv = 2k + 1
+    ->Args({2, 0, 0, 0})    // the reference with our ncv (2.5k)
+    ->Args({1, 0, 0, 1})    // the default: SimplicialLDLT, ncv = 2.5k, multiplicity check
+    ->Args({1, 0, 0, 0})
+    ->Args({0, 0, 0, 1})  // CHOLMOD supernodal
+    ->Args({1, 150, 0, 1})
+    ->Args({1, 201, 0, 1})
+    ->Args({1, 300, 0, 1})
+    ->Args({2, 201, 1, 0})  // W phi = lambda phi: reference and default
+    ->Args({1, 0, 1, 1})
     ->Apply(Configure);
 
 // ---------------------------------------------------------------------------
