@@ -229,6 +229,28 @@ TEST(FarthestPointSampling, PackingAtLeastCovering) {
   EXPECT_EQ(D1, D);
 }
 
+TEST(FarthestPointSampling, NeverSamplesIsolatedVertices) {
+  // Vertex 0 and two more vertices belong to no face (as in the raw gorilla meshes).
+  const Mesh s = MakeIcosphere(2, 1.0);
+  Mesh m;
+  m.V.resize(s.num_vertices() + 3, 3);
+  m.V << Eigen::RowVector3d(9, 9, 9), s.V, Eigen::RowVector3d(-9, 0, 0),
+      Eigen::RowVector3d(0, 9, 0);
+  m.F = (s.F.array() + 1).matrix();
+  for (auto method : {GeodesicMethod::kDijkstra, GeodesicMethod::kHeat}) {
+    FarthestPointOptions o;
+    o.count = 20;
+    o.method = method;
+    for (int v : FarthestPointSampling(m.V, m.F, o)) {
+      EXPECT_GE(v, 1);
+      EXPECT_LE(v, s.num_vertices());
+    }
+  }
+  FarthestPointOptions o;
+  o.count = s.num_vertices() + 1;
+  EXPECT_THROW(FarthestPointSampling(m.V, m.F, o), Error);
+}
+
 TEST(FarthestPointSampling, HeatAndExactMethods) {
   const Mesh m = MakeIcosphere(2, 1.0);
   for (auto method : {GeodesicMethod::kHeat, GeodesicMethod::kExact}) {

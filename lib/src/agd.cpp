@@ -1,6 +1,8 @@
 #include "pcofm/agd.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "edge_graph.h"
 #include "mesh_checks.h"
@@ -12,8 +14,13 @@ AgdResult AverageGeodesicDistance(const Eigen::MatrixXd& V, const Eigen::MatrixX
                                   const AgdOptions& options) {
   internal::CheckTriangleMesh(V, F);
   const int n = static_cast<int>(V.rows());
-  if (options.num_sources < 1 || options.num_sources > n)
-    throw Error("num_sources", "source count must be between 1 and the number of vertices");
+  std::vector<char> in_face(static_cast<size_t>(n), 0);
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int c = 0; c < 3; ++c) in_face[F(t, c)] = 1;
+  const int usable = static_cast<int>(std::count(in_face.begin(), in_face.end(), 1));
+  if (options.num_sources < 1 || options.num_sources > usable)
+    throw Error("num_sources",
+                "source count must be between 1 and the number of vertices in faces");
   internal::CheckAllocation(n, options.num_sources,
                             options.method == GeodesicMethod::kDijkstra ? 4 : 12, "num_sources");
   AgdResult r;

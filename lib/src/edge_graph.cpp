@@ -159,12 +159,22 @@ int ArgMax(const double* d, int n) {
 
 std::vector<int> FarthestPointSamples(const EdgeGraph& g, int count, int first) {
   const int n = g.num_vertices();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Vertices in no edge (isolated) are never sampled: -inf keeps them out of ArgMax.
+  auto mask_isolated = [&](std::vector<double>& d) {
+    for (int v = 0; v < n; ++v)
+      if (g.offset[v + 1] == g.offset[v]) d[v] = -kInf;
+  };
   std::vector<double> bound(static_cast<size_t>(n));
   if (first < 0) {
-    Dijkstra(g, {0}, bound.data());
+    int start = 0;
+    while (start + 1 < n && g.offset[start + 1] == g.offset[start]) ++start;
+    Dijkstra(g, {start}, bound.data());
+    mask_isolated(bound);
     first = ArgMax(bound.data(), n);
   }
-  std::fill(bound.begin(), bound.end(), std::numeric_limits<double>::infinity());
+  std::fill(bound.begin(), bound.end(), kInf);
+  mask_isolated(bound);
   std::vector<int> samples = {first};
   samples.reserve(static_cast<size_t>(count));
   DijkstraLowerBound(g, first, bound.data());

@@ -28,8 +28,10 @@ void Dijkstra(const EdgeGraph& g, const std::vector<int>& sources, double* dist)
 void DijkstraLowerBound(const EdgeGraph& g, int source, double* bound);
 
 // Farthest-point sampling by pruned Dijkstra: `count` samples, the first one
-// `first` or, if negative, the vertex farthest from vertex 0. Ties go to the
-// smallest index; unreachable vertices count as infinitely far.
+// `first` or, if negative, the vertex farthest from the first vertex in an edge.
+// Ties go to the smallest index; unreachable vertices count as infinitely far;
+// isolated vertices (in no edge) are never chosen. \pre count <= number of
+// vertices in an edge.
 std::vector<int> FarthestPointSamples(const EdgeGraph& g, int count, int first);
 
 // argmax with +inf above every finite value and ties to the smallest index.

@@ -384,8 +384,10 @@ std::vector<int> FarthestPointSampling(const Eigen::MatrixXd& V, const Eigen::Ma
                                        Eigen::MatrixXd* distances) {
   internal::CheckTriangleMesh(V, F);
   const int n = static_cast<int>(V.rows());
-  if (options.count < 1 || options.count > n)
-    throw Error("count", "sample count must be between 1 and the number of vertices");
+  const auto referenced = ReferencedVertices(F, V.rows());
+  const int usable = static_cast<int>(std::count(referenced.begin(), referenced.end(), 1));
+  if (options.count < 1 || options.count > usable)
+    throw Error("count", "sample count must be between 1 and the number of vertices in faces");
   if (options.first < -1 || options.first >= n) throw Error("first", "vertex index out of range");
   const int count = options.count;
   if (distances) internal::CheckAllocation(n, count, sizeof(double), "count");
@@ -410,18 +412,27 @@ std::vector<int> FarthestPointSampling(const Eigen::MatrixXd& V, const Eigen::Ma
     if (heat) return heat->Distance({s});
     return ExactGeodesicDistances(V, F, {s}).col(0);
   };
+  auto mask_isolated = [&](Eigen::VectorXd& d) {
+    for (int v = 0; v < n; ++v)
+      if (!referenced[v]) d(v) = -kInf;
+  };
   int first = options.first;
   if (first < 0) {
-    const Eigen::VectorXd d0 = solve(0);
+    const int start =
+        static_cast<int>(std::find(referenced.begin(), referenced.end(), 1) - referenced.begin());
+    Eigen::VectorXd d0 = solve(start);
+    mask_isolated(d0);
     first = internal::ArgMax(d0.data(), n);
   }
   if (distances) distances->resize(n, count);
   Eigen::VectorXd bound = Eigen::VectorXd::Constant(n, kInf);
+  mask_isolated(bound);
   samples.push_back(first);
   for (int j = 0;; ++j) {
     const Eigen::VectorXd d = solve(samples[j]);
     if (distances) distances->col(j) = d;
     bound = bound.cwiseMin(d);
+    mask_isolated(bound);
     for (int s : samples) bound(s) = 0;
     if (j + 1 == count) break;
     samples.push_back(internal::ArgMax(bound.data(), n));

@@ -12,7 +12,8 @@
 // A vertex averages over the sources it can reach (other components: +inf
 // distances are skipped). Columns are stored as float (#V x 150 x 4 bytes =
 // 31.5 MB on a 52k-vertex mesh); the sums are in double.
-// \throw pcofm::Error("num_sources", ...) unless 1 <= num_sources <= #V.
+// \throw pcofm::Error("num_sources", ...) unless 1 <= num_sources <= number of
+// vertices in faces. Vertices in no face get AGD 0 and are never sources.
 #pragma once
 
 #include <vector>

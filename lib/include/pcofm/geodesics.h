@@ -97,20 +97,23 @@ enum class GeodesicMethod { kDijkstra, kHeat, kExact };
 
 struct FarthestPointOptions {
   int count = 150;
-  int first = -1;  // first sample; -1: the vertex farthest from vertex 0
+  int first = -1;  // first sample; -1: the vertex farthest from vertex 0 (see below)
   GeodesicMethod method = GeodesicMethod::kDijkstra;
 };
 
 // Geodesic farthest-point sampling: sample j+1 is the vertex farthest from samples
 // 0..j (ties: the smallest index; unreachable vertices count as infinitely far, so
-// every connected component is sampled before any gets a second sample). Returns
+// every connected component is sampled before any gets a second sample; vertices
+// in no face are never sampled, and `first = -1` measures from the first vertex
+// in a face). Returns
 // `count` vertex indices; if `distances` is given it receives #V x count, the
 // distance from each sample. With kDijkstra the sampling itself runs pruned
 // Dijkstra searches (each touches only the new sample's Voronoi cell) and the
 // distance columns are computed afterwards on up to 2 threads. With kHeat, each
 // sample costs one heat-method solve; with kExact one exact solve (slow: seconds
 // per sample on 50k vertices).
-// \throw pcofm::Error("count", ...) unless 1 <= count <= #V; ("first", ...) if out of range.
+// \throw pcofm::Error("count", ...) unless 1 <= count <= number of vertices in faces;
+// ("first", ...) if out of range.
 std::vector<int> FarthestPointSampling(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                        const FarthestPointOptions& options,
                                        Eigen::MatrixXd* distances = nullptr);
