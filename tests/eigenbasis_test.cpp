@@ -197,6 +197,9 @@ TEST(Eigenbasis, RejectsBadOptions) {
   } catch (const Error& e) {
     EXPECT_EQ(e.subject(), "mass");
   }
+  Eigen::SparseMatrix<double> skew = W;
+  skew.coeffRef(0, 1) += 0.5;
+  EXPECT_THROW(ComputeEigenbasis(skew, M, o), Error);
   // kNone does not need the mass.
   o.normalization = LaplacianNormalization::kNone;
   EXPECT_NO_THROW(ComputeEigenbasis(W, Eigen::VectorXd(), o));

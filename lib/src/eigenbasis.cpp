@@ -134,6 +134,13 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
                              const EigenbasisOptions& options) {
   const Eigen::Index n = W.rows();
   if (W.cols() != n) throw Error("W", "stiffness matrix must be square");
+  {
+    const SpMat asym = W - SpMat(W.transpose());
+    const double scale = W.coeffs().size() > 0 ? W.coeffs().cwiseAbs().maxCoeff() : 0.0;
+    if (!std::isfinite(scale)) throw Error("W", "stiffness matrix must be finite");
+    if (asym.nonZeros() > 0 && asym.coeffs().cwiseAbs().maxCoeff() > 1e-10 * scale)
+      throw Error("W", "stiffness matrix must be symmetric");
+  }
   const bool lumped = options.normalization == LaplacianNormalization::kLumpedMass;
   if (lumped && mass.size() != n) throw Error("mass", "mass must have one entry per vertex");
   if (lumped && !(mass.array() > 0).all())
