@@ -7,25 +7,29 @@
 //    (M + t W) u = delta_sources for t = time_factor * h^2, h the root mean square
 //    edge length, X = -grad |u| / |grad |u|| per face (|u| as CGAL does: heat that
 //    turns negative across non-Delaunay edges must not reverse X), then the
-//    Poisson problem W phi = div X
-//    (regularised as (W + 1e-6/area M) phi = div X), phi shifted so that its mean
-//    over the sources is 0 and clamped at 0. The two Cholesky factorisations are
-//    made once in the constructor and reused by every query, from any thread;
-//    DistanceMatrix solves many sources at once (multi right-hand side batches,
-//    spread over up to 2 threads; results do not depend on the thread count).
-//    With intrinsic_delaunay the operators are built on the intrinsic Delaunay
+//    Poisson problem W phi = div X (regularised as (W + 1e-6/area M) phi = div X),
+//    phi shifted so that its mean over the sources of each connected component is
+//    0, and clamped at 0. The two Cholesky factorisations are made once in the
+//    constructor and reused by every query, from any thread; DistanceMatrix
+//    solves many sources at once (multi right-hand side batches, spread over up
+//    to 2 threads; results do not depend on the thread count). With
+//    intrinsic_delaunay the operators are built on the intrinsic Delaunay
 //    triangulation (edge flips on edge lengths, as CGAL's Intrinsic_Delaunay mode),
 //    more accurate on meshes with obtuse or needle triangles. Boundaries get the
 //    natural (Neumann) condition. backend = kCgal wraps CGAL's Heat_method_3 instead
 //    (CGAL's time step, the squared mean edge length; one source set per solve, no
 //    batching), for comparison.
-//    Defaults, from the exact-distance comparison in docs/geometry.md: intrinsic
-//    Delaunay on (without it the mean error on TOSCA david0 is 13%, with it 1.7%),
-//    and h the RMS rather than the mean edge length (TOSCA meshes mix 0.02- and
-//    2.7-unit edges; with the mean, t is too short for the coarse parts: mean
-//    relative error over 10 TOSCA/SCAPE meshes 2.1% with the mean, 1.5% with RMS).
+//    Defaults, from the exact-distance comparison in docs/geometry.md (mean
+//    relative error against exact distances, 10 TOSCA/SCAPE meshes): intrinsic
+//    Delaunay on, and h the RMS rather than the mean edge length (TOSCA meshes mix
+//    0.02- and 2.7-unit edges, and with the mean, t is too short for the coarse
+//    parts). Errors: 1.45% with the defaults; 2.1% with the mean edge length;
+//    6.2% with neither (CGAL's Direct mode, same numbers); Dijkstra 5.2%.
 //  - ExactGeodesicDistances: CGAL Surface_mesh_shortest_path (Xin-Wang / MMP),
-//    exact polyhedral distances, for a few sources.
+//    exact polyhedral distances, for a few sources (about 6 s per source on a
+//    52k-vertex mesh). Non-manifold vertices are cut into one copy per fan for
+//    CGAL, and paths through them are restored exactly (one extra solve per such
+//    vertex, up to 64 of them).
 // Distances are in mesh units; unreachable vertices (other components) get +inf.
 //
 // Regions: GeodesicDisk is {x : d(x) < radius}; GeodesicStrips cuts a disk into
@@ -93,20 +97,23 @@ enum class GeodesicMethod { kDijkstra, kHeat, kExact };
 
 struct FarthestPointOptions {
   int count = 150;
-  int first = -1;  // first sample; -1: the vertex farthest from vertex 0
+  int first = -1;  // first sample; -1: the vertex farthest from vertex 0 (see below)
   GeodesicMethod method = GeodesicMethod::kDijkstra;
 };
 
 // Geodesic farthest-point sampling: sample j+1 is the vertex farthest from samples
 // 0..j (ties: the smallest index; unreachable vertices count as infinitely far, so
-// every connected component is sampled before any gets a second sample). Returns
+// every connected component is sampled before any gets a second sample; vertices
+// in no face are never sampled, and `first = -1` measures from the first vertex
+// in a face). Returns
 // `count` vertex indices; if `distances` is given it receives #V x count, the
 // distance from each sample. With kDijkstra the sampling itself runs pruned
 // Dijkstra searches (each touches only the new sample's Voronoi cell) and the
 // distance columns are computed afterwards on up to 2 threads. With kHeat, each
 // sample costs one heat-method solve; with kExact one exact solve (slow: seconds
 // per sample on 50k vertices).
-// \throw pcofm::Error("count", ...) unless 1 <= count <= #V; ("first", ...) if out of range.
+// \throw pcofm::Error("count", ...) unless 1 <= count <= number of vertices in faces;
+// ("first", ...) if out of range.
 std::vector<int> FarthestPointSampling(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                        const FarthestPointOptions& options,
                                        Eigen::MatrixXd* distances = nullptr);
