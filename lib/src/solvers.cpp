@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <random>
 #include <utility>
 
 #include <ceres/gradient_problem.h>
@@ -128,6 +129,7 @@ RunInfo CeresLbfgs(Objective f, const Eigen::MatrixXd& start, const SolverOption
   ceres::GradientProblemSolver::Options opts;
   opts.line_search_direction_type = ceres::LBFGS;
   opts.max_lbfgs_rank = o.lbfgs_rank;
+  opts.use_approximate_eigenvalue_bfgs_scaling = o.lbfgs_eigenvalue_scaling;
   opts.max_num_iterations = o.max_iterations;
   opts.max_solver_time_in_seconds = o.max_seconds;
   opts.function_tolerance = o.function_tolerance;
@@ -369,6 +371,43 @@ Eigen::VectorXd WeightsOrOnes(const Eigenbasis& b) {
 
 int Sign(double x) { return x < 0 ? -1 : 1; }
 
+// The vertices ICP / ZoomOut work on: all, or a fixed pseudo-random subset.
+struct Sample {
+  Eigen::MatrixXd Phi;  // |S| x k (first k eigenvectors at the sampled vertices)
+  Eigen::VectorXd w;    // |S|
+  double scale = 1.0;   // sum(w) / sum_S(w)
+};
+
+Sample MakeSample(const Eigenbasis& basis, int k, int num_samples, unsigned seed) {
+  const Eigen::Index n = basis.eigenvectors.rows();
+  if (basis.weights.size() != 0 && basis.weights.size() != n)
+    throw Error("basis", "weights and eigenvectors disagree on the vertex count");
+  if (num_samples < 0) throw Error("num_samples", "must be >= 0");
+  const Eigen::VectorXd w = WeightsOrOnes(basis);
+  Sample s;
+  if (num_samples == 0 || num_samples >= n) {
+    s.Phi = basis.eigenvectors.leftCols(k);
+    s.w = w;
+    return s;
+  }
+  std::vector<int> all(static_cast<size_t>(n));
+  std::iota(all.begin(), all.end(), 0);
+  std::mt19937 rng(seed);
+  for (int i = 0; i < num_samples; ++i) {  // partial Fisher-Yates
+    std::uniform_int_distribution<Eigen::Index> pick(i, n - 1);
+    std::swap(all[i], all[pick(rng)]);
+  }
+  std::sort(all.begin(), all.begin() + num_samples);
+  s.Phi.resize(num_samples, k);
+  s.w.resize(num_samples);
+  for (int i = 0; i < num_samples; ++i) {
+    s.Phi.row(i) = basis.eigenvectors.row(all[i]).head(k);
+    s.w(i) = w(all[i]);
+  }
+  s.scale = w.sum() / s.w.sum();
+  return s;
+}
+
 SolverResult Finish(const FunctionalMapProblem& problem, SolverType type, RunInfo run,
                     Clock::time_point t0) {
   SolverResult r;
@@ -534,19 +573,19 @@ Eigen::MatrixXd RefineIcp(const Eigen::MatrixXd& C, const Eigenbasis& basis,
   const Eigen::Index k = C.rows();
   if (C.cols() != k || k < 1) throw Error("C", "must be a non-empty square matrix");
   if (basis.eigenvectors.cols() < k) throw Error("basis", "has fewer than k eigenvectors");
-  const Eigen::MatrixXd Phi = basis.eigenvectors.leftCols(k);
-  const Eigen::VectorXd w = WeightsOrOnes(basis);
+  const Sample s = MakeSample(basis, static_cast<int>(k), options.num_samples, options.sample_seed);
   Eigen::MatrixXd current = C;
   std::vector<int> previous;
   int it = 0;
   for (; it < options.iterations; ++it) {
-    const std::vector<int> T = FunctionalToPointwise(current, Phi, options.search);
+    // T over the sample: indices into s.Phi's rows.
+    const std::vector<int> T = FunctionalToPointwise(current, s.Phi, options.search);
     if (T == previous) break;
     // argmax_{C orthogonal} tr(C M), M = sum_y w_y Phi_y^T Phi_T(y): C = Procrustes(M^T),
     // M^T = Phi[T]^T diag(w) Phi.
-    Eigen::MatrixXd PhiT(Phi.rows(), k);
-    for (Eigen::Index y = 0; y < Phi.rows(); ++y) PhiT.row(y) = w(y) * Phi.row(T[y]);
-    current = ProjectToOrthogonal(PhiT.transpose() * Phi);
+    Eigen::MatrixXd PhiT(s.Phi.rows(), k);
+    for (Eigen::Index y = 0; y < s.Phi.rows(); ++y) PhiT.row(y) = s.w(y) * s.Phi.row(T[y]);
+    current = ProjectToOrthogonal(PhiT.transpose() * s.Phi);
     previous = T;
   }
   if (iterations != nullptr) *iterations = it;
@@ -562,14 +601,14 @@ Eigen::MatrixXd ZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basis, int 
     throw Error("basis", "has " + std::to_string(basis.eigenvectors.cols()) +
                              " eigenvectors, fewer than k = " + std::to_string(k));
   if (options.step < 1) throw Error("zoomout.step", "must be >= 1");
-  const Eigen::VectorXd w = WeightsOrOnes(basis);
+  const Sample s = MakeSample(basis, k, options.num_samples, options.sample_seed);
   Eigen::MatrixXd C = C0;
   int steps = 0;
   for (int kc = static_cast<int>(k0); kc < k;) {
     // FunctionalToPointwise uses the first kc = C.rows() columns.
-    const std::vector<int> T = FunctionalToPointwise(C, basis.eigenvectors, options.search);
+    const std::vector<int> T = FunctionalToPointwise(C, s.Phi, options.search);
     kc = std::min(kc + options.step, k);
-    C = PointwiseToFunctional(T, basis.eigenvectors, w, kc);
+    C = s.scale * PointwiseToFunctional(T, s.Phi, s.w, kc);
     ++steps;
   }
   if (iterations != nullptr) *iterations = steps;

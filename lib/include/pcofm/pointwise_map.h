@@ -18,13 +18,19 @@
 //
 // Nearest-neighbour methods (all exact; they differ only in speed):
 //   kBruteForce      blocked ||q||^2 + ||p||^2 - 2 q.p with matrix products;
-//   kKdTree          nanoflann kd-tree on all k dimensions;
-//   kKdTreeReranked  kd-tree on the first `kdtree_dims` dimensions: take the
-//                    `rerank_candidates` nearest there, re-rank them by their full
-//                    distance D, and, unless the last candidate's partial distance
-//                    already exceeds D (then no other point can be closer, since a
-//                    partial distance never exceeds the full one), finish with a
-//                    radius-D search in the partial dimensions. Exact, like the others.
+//   kKdTree          nanoflann kd-tree on all k dimensions, the points stored in the
+//                    tree's leaf order (the default: fastest measured, docs/solvers.md);
+//   kKdTreeReranked  the points rotated to their principal axes (distances are
+//                    rotation invariant), a kd-tree on the first `kdtree_dims` rotated
+//                    coordinates: take the `rerank_candidates` nearest there, re-rank
+//                    them by their full distance D, and, unless the last candidate's
+//                    partial distance already reaches D (then no other point can be
+//                    closer: a partial distance never exceeds the full one), finish
+//                    with a radius-D search in the partial coordinates. Exact too.
+// Cost on a 52,565-vertex TOSCA mesh at k = 100 (docs/solvers.md): the spectral
+// embedding is far from low-dimensional at the scale of the nearest-neighbour
+// distances, so every exact method examines a few percent of the points per query;
+// the kd-tree is still ~20x less arithmetic than brute force.
 // Ties are broken towards the smaller index only by the brute-force method; the
 // kd-tree methods return one of the tied points.
 #pragma once
@@ -41,7 +47,7 @@ struct PointwiseMapOptions {
   NearestNeighborMethod method = NearestNeighborMethod::kKdTree;
   int kdtree_dims = 16;        // kKdTreeReranked: dimensions in the tree (<= k)
   int rerank_candidates = 16;  // kKdTreeReranked: neighbours re-ranked by full distance
-  int leaf_size = 16;          // kd-tree leaf size
+  int leaf_size = 8;           // kd-tree leaf size
   int num_threads = 0;         // query threads; 0 = std::thread::hardware_concurrency()
 };
 

@@ -41,10 +41,13 @@
 //   |f_t - f_{t-1}| <= function_tolerance * f_{t-1}, or
 //   ||C_t - C_{t-1}||_F <= parameter_tolerance * (||C_t||_F + parameter_tolerance), or
 //   max_iterations, or max_seconds.
-// grad_R f(C) = skewpart(C^T dF/dC) is the Riemannian gradient in the Frobenius metric
-// (the tangent coordinates of OrthogonalGroupManifold are orthonormal, so this is also
-// Ceres's IterationSummary::gradient_norm). Wen-Yin tests the function and parameter
-// conditions on the mean of the last five iterations (its search is non-monotone).
+// grad_R f(C) = C skewpart(C^T dF/dC) is the Riemannian gradient in the Frobenius
+// metric. Wen-Yin measures it exactly; the Ceres solvers use Ceres's
+// IterationSummary::gradient_norm = ||C - Plus(C, -g)||_F with g the tangent gradient,
+// which equals it to first order (the tangent frame of OrthogonalGroupManifold is
+// orthonormal). Wen-Yin tests the function and parameter conditions on the mean of
+// the last five iterations (its search is non-monotone). Ceres's own absolute gradient
+// test is switched off in favour of the relative one.
 //
 // Result: C, the objective f(C) (problem.Evaluate, for every solver including ls/ir/
 // zoomout), ||C^T C - I||_F, det(C), iterations, wall-clock seconds of the whole call
@@ -79,14 +82,23 @@ SolverType ParseSolverType(const std::string& name);
 // All six, in the order above.
 std::vector<SolverType> AllSolverTypes();
 
+// ICP and ZoomOut alternate pointwise and functional maps. On large meshes they are
+// usually run on a vertex sample (as in both papers): with num_samples > 0, a fixed
+// pseudo-random subset S of that many vertices (seed `sample_seed`) is used as both
+// the queries and the candidates of every nearest-neighbour search, and the sums over
+// vertices become sums over S (scaled by sum(w) / sum_S(w)). 0 uses every vertex.
 struct IcpOptions {
   int iterations = 20;  // Ovsjanikov et al. 2012 and the paper use 20
+  int num_samples = 0;
+  unsigned sample_seed = 1;
   PointwiseMapOptions search;
 };
 
 struct ZoomOutOptions {
   int start_k = 20;  // zoomout solver: size of the initial Eq. 6 solve
   int step = 1;      // basis functions added per ZoomOut iteration
+  int num_samples = 0;
+  unsigned sample_seed = 1;
   PointwiseMapOptions search;
 };
 
@@ -103,13 +115,17 @@ struct SolverOptions {
 
   int max_iterations = 2000;
   double gradient_tolerance = 1e-8;  // relative to the start's Riemannian gradient norm
-  double function_tolerance = 1e-13;
+  double function_tolerance = 1e-12;
   double parameter_tolerance = 1e-12;
   double max_seconds = 1e9;
   int determinant = 0;  // 0: keep the start's; +1 / -1: force that component
 
   OrthogonalGroupManifold::Retraction retraction = OrthogonalGroupManifold::Retraction::kCayley;
   int lbfgs_rank = 20;  // ceres-lbfgs and the ls fallback
+  // Scale the initial L-BFGS Hessian by the approximate eigenvalue of the latest
+  // curvature pair (Ceres's use_approximate_eigenvalue_bfgs_scaling): halves the
+  // iterations on Eq. 6 at k = 100 (docs/solvers.md).
+  bool lbfgs_eigenvalue_scaling = true;
   int num_threads = 1;  // ceres-trust-region Jacobian evaluation
   // On the manifold <C Q, C> = tr(Q): the constrained solvers drop that k^3 product
   // from every evaluation (the Riemannian gradient is unchanged). Exact up to rounding.
