@@ -83,7 +83,9 @@ TEST(PointwiseMap, RecoversAPermutationFromItsFunctionalMap) {
   const Eigen::MatrixXd Phi = qr.householderQ();
   const Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
   const std::vector<int> T = RandomPermutation(n, rng);
-  const Eigen::MatrixXd C = PointwiseToFunctional(T, Phi, w);
+  std::vector<int> Tinv(n);
+  for (int y = 0; y < n; ++y) Tinv[T[y]] = y;
+  const Eigen::MatrixXd C = PointwiseToFunctional(Tinv, Phi, w);  // P(x, T^{-1}(x)) = 1
   EXPECT_LT((C.transpose() * C - Eigen::MatrixXd::Identity(n, n)).norm(), 1e-12);
   // C maps the coefficients of f to those of f o T^{-1}.
   const Eigen::VectorXd f = Gaussian(n, 1, rng);
@@ -91,8 +93,10 @@ TEST(PointwiseMap, RecoversAPermutationFromItsFunctionalMap) {
   for (int y = 0; y < n; ++y) g(T[y]) = f(y);
   EXPECT_LT((C * (Phi.transpose() * f) - Phi.transpose() * g).norm(), 1e-12);
   for (auto m : {NearestNeighborMethod::kBruteForce, NearestNeighborMethod::kKdTree,
-                 NearestNeighborMethod::kKdTreeReranked})
+                 NearestNeighborMethod::kKdTreeReranked}) {
     EXPECT_EQ(FunctionalToPointwise(C, Phi, Method(m)), T);
+    EXPECT_EQ(FunctionalToPointwise(C.transpose(), Phi, Method(m)), Tinv);  // the preimages
+  }
 }
 
 TEST(PointwiseMap, RecoversAnInvolutionInATruncatedInvariantBasis) {
@@ -157,18 +161,18 @@ TEST(PointwiseMap, RecoversAnInvolutionInATruncatedInvariantBasis) {
 TEST(PointwiseMap, PointwiseToFunctionalBetweenTwoShapesAndErrors) {
   std::mt19937 rng(23);
   const Eigen::MatrixXd PhiM = Gaussian(30, 5, rng), PhiN = Gaussian(20, 5, rng);
-  const Eigen::VectorXd wN = Eigen::VectorXd::Constant(20, 0.5);
-  std::vector<int> T(30);
-  for (int y = 0; y < 30; ++y) T[y] = (7 * y) % 20;
-  const Eigen::MatrixXd C = PointwiseToFunctional(T, PhiM, PhiN, wN, 4);
+  const Eigen::VectorXd wN = Eigen::VectorXd::LinSpaced(20, 0.5, 2.0);
+  std::vector<int> S(20);  // preimages on the 30-vertex source, not a bijection
+  for (int x = 0; x < 20; ++x) S[x] = (7 * x) % 30;
+  const Eigen::MatrixXd C = PointwiseToFunctional(S, PhiM, PhiN, wN, 4);
   ASSERT_EQ(C.rows(), 4);
-  double c21 = 0;  // C(2, 1) = sum_y w(T(y)) PhiN(T(y), 2) PhiM(y, 1)
-  for (int y = 0; y < 30; ++y) c21 += 0.5 * PhiN(T[y], 2) * PhiM(y, 1);
+  double c21 = 0;  // C(2, 1) = sum_x w(x) PhiN(x, 2) PhiM(S(x), 1)
+  for (int x = 0; x < 20; ++x) c21 += wN(x) * PhiN(x, 2) * PhiM(S[x], 1);
   EXPECT_NEAR(C(2, 1), c21, 1e-12);
-  T[3] = 20;
-  EXPECT_THROW(PointwiseToFunctional(T, PhiM, PhiN, wN), Error);
-  T.pop_back();
-  EXPECT_THROW(PointwiseToFunctional(T, PhiM, PhiN, wN), Error);
+  S[3] = 30;
+  EXPECT_THROW(PointwiseToFunctional(S, PhiM, PhiN, wN), Error);
+  S.pop_back();
+  EXPECT_THROW(PointwiseToFunctional(S, PhiM, PhiN, wN), Error);
 }
 
 }  // namespace

@@ -324,36 +324,36 @@ std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C, const Eigen::Ma
   return T;
 }
 
-Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& T,
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& preimage,
                                       const Eigen::MatrixXd& source_basis,
                                       const Eigen::MatrixXd& target_basis,
                                       const Eigen::VectorXd& target_weights, int k) {
   if (k <= 0) k = static_cast<int>(source_basis.cols());
   if (k < 1 || source_basis.cols() < k || target_basis.cols() < k)
     throw Error("map", "the bases have fewer than k = " + std::to_string(k) + " columns");
-  if (static_cast<Eigen::Index>(T.size()) != source_basis.rows())
-    throw Error("map", "has " + std::to_string(T.size()) + " entries but the source has " +
-                           std::to_string(source_basis.rows()) + " vertices");
-  if (target_weights.size() != target_basis.rows())
+  const Eigen::Index n_target = target_basis.rows(), n_source = source_basis.rows();
+  if (static_cast<Eigen::Index>(preimage.size()) != n_target)
+    throw Error("map", "has " + std::to_string(preimage.size()) + " entries but the target has " +
+                           std::to_string(n_target) + " vertices");
+  if (target_weights.size() != n_target)
     throw Error("map", "target_weights has " + std::to_string(target_weights.size()) +
-                           " entries but the target has " + std::to_string(target_basis.rows()) +
-                           " vertices");
-  const Eigen::Index n_target = target_basis.rows();
-  // Psi(y, :) = w(T(y)) Phi_N(T(y), :);  C = Psi^T Phi_M.
-  Eigen::MatrixXd Psi(source_basis.rows(), k);
-  for (size_t y = 0; y < T.size(); ++y) {
-    const int x = T[y];
-    if (x < 0 || x >= n_target)
-      throw Error("map", "vertex " + std::to_string(y) + " maps to " + std::to_string(x) +
-                             ", outside [0, " + std::to_string(n_target) + ")");
-    Psi.row(static_cast<Eigen::Index>(y)) = target_weights(x) * target_basis.row(x).head(k);
+                           " entries but the target has " + std::to_string(n_target) + " vertices");
+  // (P Phi_M)(x, :) = Phi_M(S[x], :);  C = Phi_N^T diag(w) (P Phi_M).
+  Eigen::MatrixXd PPhi(n_target, k);
+  for (Eigen::Index x = 0; x < n_target; ++x) {
+    const int y = preimage[static_cast<size_t>(x)];
+    if (y < 0 || y >= n_source)
+      throw Error("map", "vertex " + std::to_string(x) + " has preimage " + std::to_string(y) +
+                             ", outside [0, " + std::to_string(n_source) + ")");
+    PPhi.row(x) = target_weights(x) * source_basis.row(y).head(k);
   }
-  return Psi.transpose() * source_basis.leftCols(k);
+  return target_basis.leftCols(k).transpose() * PPhi;
 }
 
-Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& T, const Eigen::MatrixXd& basis,
-                                      const Eigen::VectorXd& weights, int k) {
-  return PointwiseToFunctional(T, basis, basis, weights, k);
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& preimage,
+                                      const Eigen::MatrixXd& basis, const Eigen::VectorXd& weights,
+                                      int k) {
+  return PointwiseToFunctional(preimage, basis, basis, weights, k);
 }
 
 }  // namespace pcofm

@@ -375,7 +375,7 @@ int Sign(double x) { return x < 0 ? -1 : 1; }
 struct Sample {
   Eigen::MatrixXd Phi;  // |S| x k (first k eigenvectors at the sampled vertices)
   Eigen::VectorXd w;    // |S|
-  double scale = 1.0;   // sum(w) / sum_S(w)
+  bool sampled = false;
 };
 
 Sample MakeSample(const Eigenbasis& basis, int k, int num_samples, unsigned seed) {
@@ -404,7 +404,7 @@ Sample MakeSample(const Eigenbasis& basis, int k, int num_samples, unsigned seed
     s.Phi.row(i) = basis.eigenvectors.row(all[i]).head(k);
     s.w(i) = w(all[i]);
   }
-  s.scale = w.sum() / s.w.sum();
+  s.sampled = true;
   return s;
 }
 
@@ -413,11 +413,14 @@ SolverResult Finish(const FunctionalMapProblem& problem, SolverType type, RunInf
   SolverResult r;
   r.solver = SolverName(type);
   r.C = std::move(run.C);
-  r.objective = problem.Evaluate(r.C);
+  r.breakdown = problem.Breakdown(r.C);
+  // The sum of the per-term values (residual forms: no cancellation, never negative),
+  // rather than the folded quadratic form the solvers iterate with.
+  r.objective = 0.0;
+  for (const auto& t : r.breakdown) r.objective += t.weighted;
   r.orthogonality_error = OrthogonalityError(r.C);
   r.determinant = r.C.determinant();
   r.iterations = run.iterations;
-  r.breakdown = problem.Breakdown(r.C);
   r.termination = std::move(run.termination);
   r.converged = run.converged;
   r.seconds = SecondsSince(t0);
@@ -605,10 +608,18 @@ Eigen::MatrixXd ZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basis, int 
   Eigen::MatrixXd C = C0;
   int steps = 0;
   for (int kc = static_cast<int>(k0); kc < k;) {
+    // The preimage map S = T^{-1}: rows of Phi C against rows of Phi (pointwise_map.h);
     // FunctionalToPointwise uses the first kc = C.rows() columns.
-    const std::vector<int> T = FunctionalToPointwise(C, s.Phi, options.search);
+    const std::vector<int> S = FunctionalToPointwise(C.transpose(), s.Phi, options.search);
     kc = std::min(kc + options.step, k);
-    C = s.scale * PointwiseToFunctional(T, s.Phi, s.w, kc);
+    C = PointwiseToFunctional(S, s.Phi, s.w, kc);
+    if (s.sampled) {
+      // On a sample the basis is not orthonormal: least squares with the sample's own
+      // Gram matrix, C = (Phi_S^T W_S Phi_S)^{-1} Phi_S^T W_S P Phi_S.
+      const Eigen::MatrixXd Ps = s.Phi.leftCols(kc);
+      const Eigen::MatrixXd G = Ps.transpose() * s.w.asDiagonal() * Ps;
+      C = G.ldlt().solve(C);
+    }
     ++steps;
   }
   if (iterations != nullptr) *iterations = steps;

@@ -10,27 +10,37 @@
 // the bases are used). With search groups, the vertices y of group g are matched
 // only to the candidates of g (e.g. "vertices of part P map into part P'").
 //
-// Pointwise -> functional: for a vertex map T (T[y] = image of y, #V_M entries)
-//   C = Phi_N^T diag(w_N) P Phi_M,   P(T(y), y) = 1   (#V_N x #V_M),
-// i.e. C(i, j) = sum_y w_N(T(y)) Phi_N(T(y), i) Phi_M(y, j). For a bijection this
-// is P(x, T^{-1}(x)) = 1, the exact functional map of f -> f o T^{-1} projected
-// onto the bases; for an involution P(x, T(x)) = 1.
+// The preimage map comes the same way from the other side: row x of Phi_N C is close
+// to row T^{-1}(x) of Phi_M, so T^{-1}(x) = argmin_y ||Phi_M(y, :) - (Phi_N C)(x, :)||,
+// which is FunctionalToPointwise(C^T, target_basis, source_basis). For an involution
+// (T^{-1} = T; an orthogonal C with C^2 = I is symmetric) both are the same search.
+//
+// Pointwise -> functional: from the preimage map S = T^{-1} (S[x] = the source vertex
+// whose value lands on target vertex x, #V_N entries)
+//   C = Phi_N^T diag(w_N) P Phi_M,   P(x, S[x]) = 1   (#V_N x #V_M),
+// i.e. C(i, j) = sum_x w_N(x) Phi_N(x, i) Phi_M(S[x], j): the projection onto the target
+// basis of f o S for each source basis function f. Every row of P has one entry, so
+// P Phi_M is a proper function for any S (bijective or not). For an involution pass
+// T itself; for a bijection, the inverse permutation.
 //
 // Nearest-neighbour methods (all exact; they differ only in speed):
 //   kBruteForce      blocked ||q||^2 + ||p||^2 - 2 q.p with matrix products;
 //   kKdTree          nanoflann kd-tree on all k dimensions, the points stored in the
-//                    tree's leaf order (the default: fastest measured, docs/solvers.md);
+//                    tree's leaf order;
 //   kKdTreeReranked  the points rotated to their principal axes (distances are
 //                    rotation invariant), a kd-tree on the first `kdtree_dims` rotated
 //                    coordinates: take the `rerank_candidates` nearest there, re-rank
 //                    them by their full distance D, and, unless the last candidate's
 //                    partial distance already reaches D (then no other point can be
 //                    closer: a partial distance never exceeds the full one), finish
-//                    with a radius-D search in the partial coordinates. Exact too.
+//                    with a radius-D search in the partial coordinates. Exact too, and
+//                    the default: 2.8x less arithmetic than kKdTree on real meshes.
 // Cost on a 52,565-vertex TOSCA mesh at k = 100 (docs/solvers.md): the spectral
 // embedding is far from low-dimensional at the scale of the nearest-neighbour
-// distances, so every exact method examines a few percent of the points per query;
-// the kd-tree is still ~20x less arithmetic than brute force.
+// distances, so every exact method examines a few percent of the points per query
+// (kKdTree ~10%, kKdTreeReranked ~3.5% of brute force's arithmetic): ~14 s on one
+// core for all 52,565 vertices. Restricting the search (groups) or sampling
+// (IcpOptions / ZoomOutOptions::num_samples) is what makes it cheap.
 // Ties are broken towards the smaller index only by the brute-force method; the
 // kd-tree methods return one of the tied points.
 #pragma once
@@ -44,10 +54,10 @@ namespace pcofm {
 enum class NearestNeighborMethod { kBruteForce, kKdTree, kKdTreeReranked };
 
 struct PointwiseMapOptions {
-  NearestNeighborMethod method = NearestNeighborMethod::kKdTree;
-  int kdtree_dims = 16;        // kKdTreeReranked: dimensions in the tree (<= k)
+  NearestNeighborMethod method = NearestNeighborMethod::kKdTreeReranked;
+  int kdtree_dims = 24;        // kKdTreeReranked: rotated coordinates in the tree (<= k)
   int rerank_candidates = 16;  // kKdTreeReranked: neighbours re-ranked by full distance
-  int leaf_size = 8;           // kd-tree leaf size
+  int leaf_size = 16;          // kd-tree leaf size
   int num_threads = 0;         // query threads; 0 = std::thread::hardware_concurrency()
 };
 
@@ -81,14 +91,16 @@ std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C, const Eigen::Ma
                                        bool unrestricted_rest = true,
                                        const PointwiseMapOptions& options = {});
 
-// C (k x k, k = source_basis.cols() unless k > 0 is given) from T (#V_M entries in
-// [0, #V_N)), target_weights: #V_N. \throw pcofm::Error("map", problem).
-Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& T,
+// C (k x k; k = source_basis.cols() unless k > 0 is given) from the preimage map S
+// (#V_N entries in [0, #V_M)); target_weights: #V_N.
+// \throw pcofm::Error("map", problem) on a wrong size or an index out of range.
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& preimage,
                                       const Eigen::MatrixXd& source_basis,
                                       const Eigen::MatrixXd& target_basis,
                                       const Eigen::VectorXd& target_weights, int k = 0);
 // Self-map.
-Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& T, const Eigen::MatrixXd& basis,
-                                      const Eigen::VectorXd& weights, int k = 0);
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& preimage,
+                                      const Eigen::MatrixXd& basis, const Eigen::VectorXd& weights,
+                                      int k = 0);
 
 }  // namespace pcofm

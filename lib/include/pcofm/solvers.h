@@ -49,9 +49,11 @@
 // the last five iterations (its search is non-monotone). Ceres's own absolute gradient
 // test is switched off in favour of the relative one.
 //
-// Result: C, the objective f(C) (problem.Evaluate, for every solver including ls/ir/
-// zoomout), ||C^T C - I||_F, det(C), iterations, wall-clock seconds of the whole call
-// (start point included), the per-term breakdown and the solver's name.
+// Result: C, the objective f(C) for every solver including ls/ir/zoomout (the sum of
+// the per-term breakdown, each term from its residual form where it has one, so it
+// has no cancellation error and is never negative; problem.Evaluate agrees to
+// ~1e-15 ||B||^2), ||C^T C - I||_F, det(C), iterations, wall-clock seconds of the
+// whole call (start point included), the per-term breakdown and the solver's name.
 #pragma once
 
 #include <string>
@@ -85,8 +87,11 @@ std::vector<SolverType> AllSolverTypes();
 // ICP and ZoomOut alternate pointwise and functional maps. On large meshes they are
 // usually run on a vertex sample (as in both papers): with num_samples > 0, a fixed
 // pseudo-random subset S of that many vertices (seed `sample_seed`) is used as both
-// the queries and the candidates of every nearest-neighbour search, and the sums over
-// vertices become sums over S (scaled by sum(w) / sum_S(w)). 0 uses every vertex.
+// the queries and the candidates of every nearest-neighbour search, the Procrustes
+// sums run over S, and ZoomOut's pointwise-to-functional step becomes the weighted
+// least-squares fit on S, (Phi_S^T W_S Phi_S)^{-1} Phi_S^T W_S P Phi_S (on S the basis
+// is not orthonormal). 0 uses every vertex (exact, but one full nearest-neighbour
+// search per iteration: ~14 s at 52,565 vertices and k = 100).
 struct IcpOptions {
   int iterations = 20;  // Ovsjanikov et al. 2012 and the paper use 20
   int num_samples = 0;
@@ -143,7 +148,7 @@ struct SolverOptions {
 struct SolverResult {
   std::string solver;
   Eigen::MatrixXd C;                 // k x k
-  double objective = 0.0;            // f(C), problem.Evaluate
+  double objective = 0.0;            // f(C) = sum of breakdown[t].weighted
   double orthogonality_error = 0.0;  // ||C^T C - I||_F
   double determinant = 0.0;          // det(C)
   int iterations = 0;
