@@ -48,10 +48,11 @@ d(T(u), u'); a shape's correspondence rate is the fraction of points with error
   --dataset NAME    tosca or scape
   --gt NAME         u (the augmented benchmark, TOSCA without gorilla) or kim
   --methods LIST    comma-separated, default ours,ours-novote,paper,ls,ir:
-                      ours         the default pipeline (hypotheses, ZoomOut)
+                      ours         the default pipeline (docs/pipeline.md)
                       ours-novote  ours without the voting stage
-                      paper        Algorithm 1 as published (one hypothesis,
-                                   no ZoomOut)
+                      paper        Algorithm 1 as published (union of the
+                                   ambiguous maps, no per-pair WKS check, plain
+                                   nearest-neighbour conversion, no ZoomOut)
                       paper-novote paper without voting (Table 2, left)
                       ls, ir       paper with the LS / IR solvers (Table 1)
                       wen-yin      paper with the Wen-Yin solver
@@ -80,6 +81,7 @@ void Paper(DetectOptions* o) {
   o->refine_zoomout = false;
   o->pairs.selection = PairSelection::kUnionOfAmbiguous;
   o->pairs.pair_wks_threshold = 0;
+  o->restrict_to_parts = false;
 }
 
 std::vector<Method> AllMethods() {

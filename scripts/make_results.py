@@ -1,0 +1,305 @@
+#!/usr/bin/env python3
+"""Write docs/RESULTS.md from `pcofm bench` result directories.
+
+    /usr/bin/python3 scripts/make_results.py --tosca-u DIR --tosca-kim DIR \\
+        --scape-kim DIR [--out docs/RESULTS.md] [--img docs/img]
+
+Every number in the file comes from the DIR/results.json files (and the
+/usr/bin/time log next to each DIR, DIR.log, for the wall clock); the paper's
+values are quoted as reference. The error curves are drawn by plot_bench.py.
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# The paper's tables (reference values).
+PAPER_T1 = {  # class: (LS, IR, Ours, LS mesh, IR mesh, Ours mesh)
+    "cat": (61.8, 77.6, 86.1, "2/11", "6/11", "10/11"),
+    "centaur": (74.0, 82.1, 94.6, "3/6", "3/6", "6/6"),
+    "david": (65.9, 69.2, 87.8, "3/7", "3/7", "7/7"),
+    "dog": (82.0, 86.6, 91.7, "7/9", "7/9", "8/9"),
+    "horse": (88.2, 92.8, 95.1, "7/8", "7/8", "7/8"),
+    "michael": (71.2, 73.1, 90.7, "12/20", "13/20", "17/20"),
+    "victoria": (74.3, 80.6, 95.4, "5/11", "8/11", "11/11"),
+    "wolf": (98.8, 99.8, 100, "3/3", "3/3", "3/3"),
+    "all": (74.2, 80.0, 91.7, "42/75", "50/75", "69/75"),
+}
+PAPER_T2 = {  # class: (without, with, mesh without, mesh with)
+    "cat": (76.2, 86.5, "6/11", "10/11"),
+    "centaur": (80.5, 94.6, "5/6", "6/6"),
+    "david": (84.1, 88.1, "5/7", "7/7"),
+    "dog": (84.8, 91.8, "7/9", "8/9"),
+    "horse": (82.8, 95.0, "6/8", "7/8"),
+    "michael": (77.0, 90.7, "10/20", "17/20"),
+    "victoria": (84.3, 95.5, "9/11", "11/11"),
+    "wolf": (97.5, 100, "3/3", "3/3"),
+    "all": (81.3, 91.8, "51/75", "69/75"),
+}
+PAPER_T3 = {  # class: (MT, BIM, Ours, MT mesh, BIM mesh, Ours mesh)
+    "cat": (66, 93.7, 90.9, "6/11", "10/11", "10/11"),
+    "centaur": (92, 100, 96.0, "6/6", "6/6", "6/6"),
+    "david": (82, 97.4, 94.8, "4/7", "7/7", "7/7"),
+    "dog": (91, 100, 93.2, "8/9", "9/9", "8/9"),
+    "horse": (92, 97.1, 95.2, "8/8", "8/8", "7/8"),
+    "michael": (87, 98.9, 94.6, "15/20", "20/20", "20/20"),
+    "victoria": (83, 98.3, 98.7, "7/11", "11/11", "11/11"),
+    "wolf": (100, 100, 100, "3/3", "3/3", "3/3"),
+    "gorilla": (None, 98.9, 98.9, "-", "4/4", "4/4"),
+    "all": (85, 98.02, 95.1, "57/75", "78/79", "76/79"),
+}
+PAPER_T4 = (82, 84.8, 91.7, "51/71", "54/71", "69/71")
+
+
+def load(d):
+    if not d:
+        return None
+    p = os.path.join(d, "results.json")
+    if not os.path.exists(p):
+        sys.exit(f"make_results.py: {p}: missing (run pcofm bench first)")
+    with open(p) as f:
+        r = json.load(f)
+    r["dir"] = d
+    return r
+
+
+def rate(shape, method):
+    m = shape["methods"].get(method)
+    if m is None or m.get("failed"):
+        return 0.0
+    return m["rate"]
+
+
+def stats(shapes, method):
+    rates = [rate(s, method) for s in shapes if method in s["methods"]]
+    if not rates:
+        return None
+    return 100.0 * sum(rates) / len(rates), sum(r > 0.75 for r in rates), len(rates)
+
+
+def classes(res):
+    return sorted({s["class"] for s in res["shapes"]})
+
+
+def cell(st):
+    return "-" if st is None else f"{st[0]:.1f}"
+
+
+def mcell(st):
+    return "-" if st is None else f"{st[1]}/{st[2]}"
+
+
+def ref(v):
+    return "-" if v is None else (f"{v:.1f}" if isinstance(v, float) else str(v))
+
+
+def per_class(res, methods, paper, paper_cols):
+    """Rows: class, our methods' rate, paper's rates, our mesh rates, paper's mesh rates."""
+    rows = []
+    n = len(paper_cols)
+    for c in classes(res) + ["all"]:
+        sub = res["shapes"] if c == "all" else [s for s in res["shapes"] if s["class"] == c]
+        st = [stats(sub, m) for m in methods]
+        p = paper.get(c, (None,) * (2 * n))
+        name = "**average**" if c == "all" else c
+        rows.append("| " + " | ".join([name] + [cell(s) for s in st] + [ref(v) for v in p[:n]] +
+                                      [mcell(s) for s in st] + [ref(v) for v in p[n:]]) + " |")
+    head = ("| class | " + " | ".join(methods) + " | " +
+            " | ".join(f"paper {c}" for c in paper_cols) + " | " +
+            " | ".join(f"{m} mesh" for m in methods) + " | " +
+            " | ".join(f"paper {c} mesh" for c in paper_cols) + " |")
+    sep = "|" + "---|" * (1 + 2 * len(methods) + 2 * n)
+    return "\n".join([head, sep] + rows)
+
+
+def failures(res, method):
+    out = []
+    for s in sorted(res["shapes"], key=lambda s: rate(s, method)):
+        r = rate(s, method)
+        if r > 0.75:
+            break
+        m = s["methods"].get(method, {})
+        out.append(f"{s['name']} {100 * r:.1f}% (path {m.get('path', '?')}, "
+                   f"confidence {m.get('confidence', 0):.2f})")
+    return out
+
+
+def times(res, method):
+    """Per shape: load + preparation + the method, seconds."""
+    t = []
+    for s in res["shapes"]:
+        m = s["methods"].get(method)
+        if m is None:
+            continue
+        t.append(s.get("load_seconds", 0) + s.get("prepare_seconds", 0) + m.get("seconds", 0))
+    return t
+
+
+def wall_clock(res):
+    log = res["dir"].rstrip("/") + ".log"
+    try:
+        txt = open(log).read()
+    except OSError:
+        return None
+    m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): ([0-9:.]+)", txt)
+    if not m:
+        return None
+    parts = [float(x) for x in m.group(1).split(":")]
+    sec = 0.0
+    for x in parts:
+        sec = sec * 60 + x
+    u = re.search(r"User time \(seconds\): ([0-9.]+)", txt)
+    return sec, float(u.group(1)) if u else None
+
+
+def median(xs):
+    xs = sorted(xs)
+    return xs[len(xs) // 2] if xs else 0.0
+
+
+def machine():
+    cpu = "?"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
+
+
+def curves(res, img, name):
+    os.makedirs(img, exist_ok=True)
+    out = os.path.join(img, f"curves_{name}.png")
+    subprocess.run([sys.executable, os.path.join(HERE, "plot_bench.py"), res["dir"], "--out", out,
+                    "--no-classes"], check=True, stdout=subprocess.DEVNULL)
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--tosca-u", required=True)
+    ap.add_argument("--tosca-kim")
+    ap.add_argument("--scape-kim")
+    ap.add_argument("--out", default="docs/RESULTS.md")
+    ap.add_argument("--img", default="docs/img")
+    a = ap.parse_args()
+    tu, tk, sk = load(a.tosca_u), load(a.tosca_kim), load(a.scape_kim)
+    docs = os.path.dirname(os.path.abspath(a.out))
+    L = []
+    w = L.append
+    w("# Results\n")
+    w("Generated by `scripts/make_results.py` from `pcofm bench` runs; do not edit by hand. "
+      "The commands are in [Reproducing](#reproducing). Rates are average correspondence "
+      "rates in % (a point is correct when its geodesic error is below eps = "
+      "sqrt(area / (20 pi)), in raw mesh units as in Kim et al.); mesh rates count the "
+      "shapes whose rate is above 75%. Paper values are quoted from its tables as "
+      "reference.\n")
+    w("Methods: **ours** is pcofm's default pipeline (docs/pipeline.md); **paper** is "
+      "Algorithm 1 as published, run by pcofm (`pairs.selection=union`, no ZoomOut, no "
+      "per-pair WKS check, no part-restricted conversion, everything else shared); "
+      "**ls** / **ir** are the paper's section 5.1 baselines (least squares of Eq. 3 + 4, "
+      "and LS followed by 20 functional-map ICP iterations) with the paper's constraints and "
+      "conversion; `-novote` skips the electors' vote. All methods of a run share each "
+      "shape's eigenbasis and descriptors. (The paper's Table 1 uses lambda = 1; pcofm's "
+      "runs use lambda = 0.1 everywhere.)\n")
+
+    w("## Table 1: LS, IR and the orthonormal map on U (TOSCA without gorilla)\n")
+    m1 = [m for m in ("ls", "ir", "paper", "ours") if m in tu["methods"]]
+    w(per_class(tu, m1, PAPER_T1, ["LS", "IR", "Ours"]) + "\n")
+    w("## Table 2: without and with the voting scheme, on U\n")
+    m2 = [m for m in ("paper-novote", "paper", "ours-novote", "ours") if m in tu["methods"]]
+    w(per_class(tu, m2, PAPER_T2, ["without", "with"]) + "\n")
+    if tk:
+        w("## Table 3: TOSCA with Kim et al.'s ground truth (gorilla included)\n")
+        m3 = [m for m in ("paper", "ours") if m in tk["methods"]]
+        w(per_class(tk, m3, PAPER_T3, ["MT", "BIM", "Ours"]) + "\n")
+    if sk:
+        w("## Table 4: SCAPE with Kim et al.'s ground truth\n")
+        m4 = [m for m in ("paper", "ours") if m in sk["methods"]]
+        st = [stats(sk["shapes"], m) for m in m4]
+        w("| | " + " | ".join(m4) + " | paper MT | paper BIM | paper Ours |")
+        w("|---|" + "---|" * (len(m4) + 3))
+        w("| corr. rate | " + " | ".join(cell(s) for s in st) + " | " +
+          " | ".join(ref(v) for v in PAPER_T4[:3]) + " |")
+        w("| mesh rate | " + " | ".join(mcell(s) for s in st) + " | " +
+          " | ".join(PAPER_T4[3:]) + " |\n")
+
+    w("## Targets\n")
+    w("| target | measured | met |")
+    w("|---|---|---|")
+    s = stats(tu["shapes"], "ours")
+    w(f"| U: rate >= 92.0, mesh rate >= 70/76 | {s[0]:.1f}, {s[1]}/{s[2]} | "
+      f"{'yes' if s[0] >= 92 and s[1] >= 70 else 'no'} |")
+    if tk:
+        s = stats(tk["shapes"], "ours")
+        w(f"| TOSCA Kim: rate >= 95.0 | {s[0]:.1f}, {s[1]}/{s[2]} | {'yes' if s[0] >= 95 else 'no'} |")
+    if sk:
+        s = stats(sk["shapes"], "ours")
+        w(f"| SCAPE Kim: rate >= 92.0 | {s[0]:.1f}, {s[1]}/{s[2]} | {'yes' if s[0] >= 92 else 'no'} |")
+    w("")
+
+    w("## Run time\n")
+    w(f"Machine: {machine()}. The runs shared the machine with other work (compilers, "
+      "fuzzers of other engineers), so wall-clock times are upper bounds; CPU (user) time "
+      "is the steadier figure.\n")
+    w("| run | shapes | methods | wall clock | CPU (user) | ours per shape, median | ours, sum over shapes |")
+    w("|---|---|---|---|---|---|---|")
+    for label, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
+        if not res:
+            continue
+        wc = wall_clock(res)
+        t = times(res, "ours")
+        wcs = "-" if not wc else f"{wc[0] / 60:.1f} min"
+        cpu = "-" if not wc or wc[1] is None else f"{wc[1] / 60:.1f} min"
+        w(f"| {label} | {len(res['shapes'])} | {', '.join(res['methods'])} | {wcs} | {cpu} | "
+          f"{median(t):.1f} s | {sum(t) / 60:.1f} min |")
+    w("\nThe paper reports 67.1 min for all TOSCA shapes with its MATLAB implementation, and "
+      "365.5 min for Blended Intrinsic Maps (C++). `ours, sum over shapes` is the time one "
+      "process spends per shape (load, preparation, the method) added over the shapes; "
+      "with `--jobs 2` the wall clock of a one-method run is about half of it.\n")
+
+    w("## Error curves\n")
+    for label, res, nm in (("TOSCA U", tu, "tosca_u"), ("TOSCA Kim", tk, "tosca_kim"),
+                           ("SCAPE Kim", sk, "scape_kim")):
+        if res:
+            p = curves(res, a.img, nm)
+            w(f"![{label}]({os.path.relpath(p, docs)})\n")
+
+    w("## Where it fails\n")
+    for label, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
+        if not res:
+            continue
+        f = failures(res, "ours")
+        w(f"- {label}: " + ("none below 75%." if not f else "; ".join(f) + "."))
+    w("")
+    w("## Reproducing\n")
+    w("```")
+    w("B=build/bin/pcofm")
+    w("/usr/bin/time -v $B bench --dataset tosca --gt u --methods "
+      "ours,ours-novote,paper,paper-novote,ls,ir --jobs 2 --out R/tosca-u 2> R/tosca-u.log")
+    w("/usr/bin/time -v $B bench --dataset tosca --gt kim --methods ours,paper --jobs 2 "
+      "--out R/tosca-kim 2> R/tosca-kim.log")
+    w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods ours,paper --jobs 2 "
+      "--out R/scape-kim 2> R/scape-kim.log")
+    w("/usr/bin/python3 scripts/make_results.py --tosca-u R/tosca-u --tosca-kim R/tosca-kim "
+      "--scape-kim R/scape-kim")
+    w("```")
+    w("`--data-dir` (or `$PCOFM_DATA_DIR`) points at the benchmark data, which pcofm does not "
+      "distribute. Per-shape results (every point's error, every stage's seconds) are in "
+      "R/*/shapes/*.json and R/*/results.csv. Spreading a run over machines: "
+      "`--shard I/N` on each, then `pcofm bench --merge R1 R2 ... --out R` (docs/benchmark.md).")
+    with open(a.out, "w") as f:
+        f.write("\n".join(L) + "\n")
+    print(a.out)
+
+
+if __name__ == "__main__":
+    main()
