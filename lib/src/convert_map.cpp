@@ -4,6 +4,8 @@
 #include <numeric>
 #include <random>
 
+#include <Eigen/QR>
+
 #include "pcofm/error.h"
 #include "pcofm/pointwise_map.h"
 #include "pcofm/solvers.h"
@@ -86,7 +88,12 @@ Eigen::MatrixXd SampledZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basi
   const int step = std::max(1, options.step);
   PointwiseMapOptions nn;
   nn.method = NearestNeighborMethod::kBruteForce;
-  nn.num_threads = 1;
+  nn.num_threads = std::max(1, options.num_threads);  // queries are independent: same result
+  // One thin QR of Phi_S serves every step: the QR of its first kn columns is
+  // Q(:, 1:kn) R(1:kn, 1:kn).
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(phiS);
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(m, k_end);
+  const Eigen::MatrixXd R = qr.matrixQR().topRows(k_end).triangularView<Eigen::Upper>();
   for (int k = k0;;) {
     const Eigen::MatrixXd q = phiS.leftCols(k) * C.transpose();
     const std::vector<int> T = NearestRows(phiS.leftCols(k), q, nn);
@@ -95,7 +102,8 @@ Eigen::MatrixXd SampledZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basi
     Eigen::MatrixXd target(m, kn);
     for (int i = 0; i < m; ++i) target.row(i) = phiS.row(T[i]).leftCols(kn);
     // C^T = argmin ||Phi_S X - Phi_T(S)||: the samples stand for the surface.
-    C = phiS.leftCols(kn).colPivHouseholderQr().solve(target).transpose();
+    const Eigen::MatrixXd rhs = Q.leftCols(kn).transpose() * target;
+    C = R.topLeftCorner(kn, kn).triangularView<Eigen::Upper>().solve(rhs).transpose();
     k = kn;
   }
   return C;

@@ -462,6 +462,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
     SampledZoomOutOptions zo;
     zo.step = o.zoomout_step;
     zo.num_samples = o.zoomout_samples;
+    zo.num_threads = o.num_threads;
     C2 = SampledZoomOut(C0, ctx.basis,
                         std::min(k, std::max(o.zoomout_start_k, static_cast<int>(C0.rows()))), zo);
     result.C1 = C2;
@@ -475,6 +476,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
     SampledZoomOutOptions zo;
     zo.step = o.zoomout_step;
     zo.num_samples = o.zoomout_samples;
+    zo.num_threads = o.num_threads;
     const int k0 = std::min<int>(o.zoomout_start_k, static_cast<int>(C2.rows()));
     C2 = SampledZoomOut(C2.topLeftCorner(k0, k0), ctx.basis, k, zo);
     clock.End("zoomout");

@@ -48,6 +48,7 @@ struct SampledZoomOutOptions {
   int num_samples = 3000;  // vertices used (all if fewer); chosen deterministically
   int step = 5;
   unsigned seed = 1;
+  int num_threads = 2;  // nearest-neighbour queries; the result does not depend on it
 };
 
 // C0: k0 x k0 with k0 <= k_end <= basis.k(). Returns k_end x k_end.
