@@ -84,7 +84,14 @@ struct DetectOptions {
   // for AGD and three HKS and WKS columns, on the leading orientation_k block.
   double orientation_weight = 0.0;
   int orientation_k = 40;
-  SolverOptions solver;  // ceres-lbfgs by default
+  // ceres-lbfgs. At most 300 iterations: on 11 TOSCA shapes 300 and 600 gave the
+  // rates of 2000 (the solver's own default, which rarely converges on these
+  // instances before it) at a sixth of the time; 100 lost 17 points on cat2.
+  SolverOptions solver = [] {
+    SolverOptions s;
+    s.max_iterations = 300;
+    return s;
+  }();
 
   int num_hypotheses = 1;  // 1 = the paper's single union of ambiguous maps
   int hypothesis_k = 30;   // basis size used to score the hypotheses
