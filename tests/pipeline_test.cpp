@@ -155,6 +155,7 @@ TEST(DetectSymmetry, PaperConfigurationAlsoWorks) {
   DetectOptions o = SmallOptions();
   o.num_hypotheses = 1;
   o.refine_zoomout = false;
+  o.solver.max_iterations = SolverOptions{}.max_iterations;  // without ZoomOut: to convergence
   const SymmetryResult r = DetectSymmetry(f.prepared, o);
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.05), 0.9);
 }

@@ -82,6 +82,7 @@ void Paper(DetectOptions* o) {
   o->pairs.selection = PairSelection::kUnionOfAmbiguous;
   o->pairs.pair_wks_threshold = 0;
   o->restrict_to_parts = false;
+  o->solver.max_iterations = SolverOptions{}.max_iterations;  // to convergence, no ZoomOut after
 }
 
 std::vector<Method> AllMethods() {
