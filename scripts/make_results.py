@@ -284,10 +284,10 @@ def main():
     w("```")
     w("B=build/bin/pcofm")
     w("/usr/bin/time -v $B bench --dataset tosca --gt u --methods "
-      "ours,ours-novote,paper,paper-novote,ls,ir --jobs 2 --out R/tosca-u 2> R/tosca-u.log")
-    w("/usr/bin/time -v $B bench --dataset tosca --gt kim --methods ours,paper --jobs 2 "
+      "ours,ours-novote,paper,ls,ir --jobs 2 --out R/tosca-u 2> R/tosca-u.log")
+    w("/usr/bin/time -v $B bench --dataset tosca --gt kim --methods ours --jobs 2 "
       "--out R/tosca-kim 2> R/tosca-kim.log")
-    w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods ours,paper --jobs 2 "
+    w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods ours --jobs 2 "
       "--out R/scape-kim 2> R/scape-kim.log")
     w("/usr/bin/python3 scripts/make_results.py --tosca-u R/tosca-u --tosca-kim R/tosca-kim "
       "--scape-kim R/scape-kim")

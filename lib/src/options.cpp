@@ -264,6 +264,10 @@ const std::vector<Field>& Fields() {
     f.push_back(DoubleField("solver.function_tolerance", "relative decrease tolerance",
                             M(solver.function_tolerance)));
     f.push_back(DoubleField("solver.max_seconds", "time limit per solve", M(solver.max_seconds)));
+    f.push_back(IntField("solver.icp.iterations", "ir: ICP iterations (the paper: 20)",
+                         M(solver.icp.iterations)));
+    f.push_back(IntField("solver.icp.num_samples", "ir: vertices the ICP works on (0: all)",
+                         M(solver.icp.num_samples)));
     // Beyond the paper.
     f.push_back(IntField("num_hypotheses", "invariant-set involutions tried (1: the paper)",
                          M(num_hypotheses)));

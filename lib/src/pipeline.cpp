@@ -167,7 +167,7 @@ double InvolutionRate(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const 
                       double tolerance) {
   // Euclidean distance bounds the geodesic one from below: a point with
   // |T(T(v)) - v| >= tol is certainly not an involution point; those within are
-  // counted as such (tolerance is small, so the two agree almost everywhere).
+  // counted as such (the tolerance, eps, is a small fraction of the diameter).
   (void)F;
   int good = 0;
   for (size_t v = 0; v < T.size(); ++v)
@@ -494,10 +494,15 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   std::vector<int> imageS(S.size());
   for (size_t i = 0; i < S.size(); ++i) imageS[i] = T[S[i]];
   result.distortion = SourceDistortion(ctx.agd, imageS, D);
-  result.involution_rate = InvolutionRate(ctx.V, ctx.F, T, 0.02 * D);
-  // Confidence: distortion of a good symmetry is ~0.01-0.02 of the diameter; a
-  // wrong one 0.05 and more.
-  const double dist_conf = std::clamp(1.0 - (result.distortion - 0.02) / 0.04, 0.0, 1.0);
+  // Both measures in units of the benchmark's eps = sqrt(area / (20 pi)) (V has unit
+  // area): a correct vertex map is noisy at that scale (on TOSCA wolf2 and dog5,
+  // maps with 99.5-100% of the benchmark points right, T(T(v)) is within eps of v
+  // for 96-97% of v, and the source distortion is 0.33-0.39 eps), while a map that
+  // swaps a limb wrongly is off by a limb's length, many eps.
+  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
+  result.involution_rate = InvolutionRate(ctx.V, ctx.F, T, eps);
+  const double distortion_eps = result.distortion * D / eps;
+  const double dist_conf = std::clamp(1.0 - (distortion_eps - 0.5) / 1.0, 0.0, 1.0);
   result.confidence = dist_conf * result.involution_rate;
   result.reliable = result.confidence >= 0.5;
   result.regions = reliable;

@@ -90,6 +90,7 @@ struct DetectOptions {
   SolverOptions solver = [] {
     SolverOptions s;
     s.max_iterations = 300;
+    s.icp.num_samples = 2000;  // ir: the ICP on a vertex sample, like ZoomOut's
     return s;
   }();
 
@@ -127,9 +128,12 @@ struct SymmetryResult {
   std::vector<double> hypothesis_scores;
   double objective = 0;  // Eq. 6 at C2 (before refinement)
   double orthogonality_error = 0;
-  double involution_rate = 0;  // fraction of v with d(T(T(v)), v) < 0.02 D
-  double distortion = 0;       // mean |d(s, T t) - d(T s, t)| / D over AGD sources
-  double confidence = 0;       // in [0, 1]; below 0.5: do not trust the map
+  // eps = sqrt(area / (20 pi)), the benchmark's threshold (0.126 at unit area).
+  double involution_rate = 0;  // fraction of v with |T(T(v)) - v| < eps (Euclidean)
+  double distortion = 0;       // mean |d(s, t) - d(T s, T t)| / D over AGD sources
+  // involution_rate x clamp(1.5 - distortion x D / eps, 0, 1), in [0, 1];
+  // below 0.5: do not trust the map.
+  double confidence = 0;
   bool reliable = false;
   std::vector<std::string> repairs;  // what CleanMesh did
   std::vector<StageTime> timings;
