@@ -122,6 +122,13 @@ std::vector<Eigen::MatrixXd> OrientationOperators(const PreparedShape& ctx,
   return ops;
 }
 
+// The HKS and WKS preservation columns (step 1.3).
+ConstraintColumns DescriptorColumns(const PreparedShape& ctx) {
+  ConstraintColumns c = DescriptorConstraints(ctx.basis, ctx.hks);
+  c.Append(DescriptorConstraints(ctx.basis, ctx.wks));
+  return c;
+}
+
 FunctionalMapProblem MakeProblem(const PreparedShape& ctx, const DetectOptions& o,
                                  const ConstraintColumns& descriptors,
                                  const ConstraintColumns& regions,
@@ -289,6 +296,14 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
   return ctx;
 }
 
+FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& ctx,
+                                          const std::vector<RegionPair>& regions,
+                                          const DetectOptions& o) {
+  return MakeProblem(ctx, o, DescriptorColumns(ctx),
+                     RegionalConstraints(ctx.basis, regions, o.num_strips),
+                     OrientationOperators(ctx, o));
+}
+
 SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   const auto t = Clock::now();
   PreparedShape shape = PrepareShape(mesh, o);
@@ -312,11 +327,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   const double D = ctx.max_geodesic_distance;
   result.max_geodesic_distance = D / ctx.scale;
   const int k = ctx.basis.k();
-  const ConstraintColumns descriptors = [&] {
-    ConstraintColumns c = DescriptorConstraints(ctx.basis, ctx.hks);
-    c.Append(DescriptorConstraints(ctx.basis, ctx.wks));
-    return c;
-  }();
+  const ConstraintColumns descriptors = DescriptorColumns(ctx);
   SolverOptions solver = o.solver;
   solver.basis = &ctx.basis;
   const std::vector<Eigen::MatrixXd> orientation = OrientationOperators(ctx, o);

@@ -163,6 +163,20 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& options = {});
 // are read (basis, descriptor and clean-up options were used by PrepareShape).
 SymmetryResult DetectSymmetry(const PreparedShape& shape, const DetectOptions& options = {});
 
+// The Eq. 6 instance of step 1.4 (the problem C1 solves), built exactly as
+// DetectSymmetry builds it: the HKS and WKS preservation columns (descriptor_weight),
+// the regional columns of `regions` cut into num_strips strips (region_weight; none
+// if `regions` is empty, as on the fallback path), the Laplacian commutativity with
+// the eigenvalues divided by the largest one (lambda) and, if orientation_weight > 0,
+// the orientation-reversing terms. `regions` are in the prepared shape's numbering,
+// e.g. SymmetryResult::regions of a run on `shape`; then
+// OptimizeMap(BuildSymmetryProblem(shape, result.regions, options), solver) with
+// solver = options.solver, solver.basis = &shape.basis, reproduces result.C1 (single
+// hypothesis, "pairs" path). Step 2.3 adds the voted regions' columns to this problem.
+FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& shape,
+                                          const std::vector<RegionPair>& regions,
+                                          const DetectOptions& options = {});
+
 // PrepareShape + DetectSymmetry.
 SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& options = {});
 

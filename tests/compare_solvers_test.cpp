@@ -1,0 +1,183 @@
+// BuildSymmetryProblem (the pipeline's Eq. 6 instance) and `pcofm compare-solvers`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "pcofm/mesh_io.h"
+#include "pcofm/pipeline.h"
+#include "pcofm/shapes.h"
+#include "pcofm/solvers.h"
+#include "support/testing.h"
+
+namespace pcofm {
+namespace {
+
+using testing::RunCommand;
+using testing::TempDir;
+
+const std::string kCli = PCOFM_CLI;
+
+Mesh SmallAnimal() {
+  AnimalOptions ao;
+  ao.target_vertices = 1500;
+  return MakeMirrorAnimal(ao).mesh;
+}
+
+TEST(BuildSymmetryProblem, ReproducesThePipelinesC1) {
+  DetectOptions o;
+  o.basis.k = 30;
+  o.agd.num_sources = 60;
+  o.use_voting = false;
+  o.refine_zoomout = false;
+  const PreparedShape shape = PrepareShape(SmallAnimal(), o);
+  const SymmetryResult r = DetectSymmetry(shape, o);
+  ASSERT_EQ(r.path, "pairs");
+  ASSERT_FALSE(r.regions.empty());
+  const FunctionalMapProblem problem = BuildSymmetryProblem(shape, r.regions, o);
+  EXPECT_EQ(problem.k(), 30);
+  EXPECT_TRUE(problem.HasTerm("descriptors"));
+  EXPECT_TRUE(problem.HasTerm("regions"));
+  EXPECT_TRUE(problem.HasTerm("laplacian"));
+  EXPECT_DOUBLE_EQ(problem.Weight("laplacian"), o.lambda);
+  SolverOptions solver = o.solver;
+  solver.basis = &shape.basis;
+  const SolverResult c1 = OptimizeMap(problem, solver);
+  ASSERT_EQ(c1.C.rows(), r.C1.rows());
+  EXPECT_LT((c1.C - r.C1).norm(), 1e-12);
+}
+
+// The report of `pcofm compare-solvers` on a small generated animal.
+class CompareSolversCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    SaveMesh(dir_->File("animal.off"), SmallAnimal());
+    std::string err;
+    status_ = RunCommand(kCli + " compare-solvers --k 20 --quiet --report " +
+                             dir_->File("report.json") + " " + dir_->File("animal.off"),
+                         &out_, &err);
+    err_ = err;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static nlohmann::json Report() {
+    std::ifstream f(dir_->File("report.json"));
+    return nlohmann::json::parse(f);
+  }
+  static const nlohmann::json& Solver(const nlohmann::json& j, const std::string& name) {
+    for (const auto& s : j["solvers"])
+      if (s["name"] == name) return s;
+    ADD_FAILURE() << "no solver " << name;
+    static const nlohmann::json none;
+    return none;
+  }
+
+  static TempDir* dir_;
+  static int status_;
+  static std::string out_, err_;
+};
+
+TempDir* CompareSolversCli::dir_ = nullptr;
+int CompareSolversCli::status_ = -1;
+std::string CompareSolversCli::out_;
+std::string CompareSolversCli::err_;
+
+TEST_F(CompareSolversCli, ReportHasTheDocumentedShape) {
+  ASSERT_EQ(status_, 0) << err_;
+  EXPECT_EQ(err_, "");  // --quiet
+  const nlohmann::json j = Report();
+  ASSERT_TRUE(j.is_object());
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  std::sort(keys.begin(), keys.end());
+  EXPECT_EQ(keys, (std::vector<std::string>{"k", "mesh", "solvers"}));
+  EXPECT_EQ(j["mesh"], dir_->File("animal.off"));
+  EXPECT_EQ(j["k"], 20);
+  ASSERT_TRUE(j["solvers"].is_array());
+  std::vector<std::string> names;
+  for (const auto& s : j["solvers"]) {
+    names.push_back(s["name"]);
+    for (const char* key : {"objective", "orthogonality_error", "seconds"}) {
+      ASSERT_TRUE(s.contains(key)) << s["name"] << " " << key;
+      EXPECT_TRUE(s[key].is_number()) << s["name"] << " " << key;
+    }
+    ASSERT_TRUE(s.contains("iterations"));
+    EXPECT_TRUE(s["iterations"].is_number_integer()) << s["name"];
+    EXPECT_GE(s["objective"].get<double>(), 0.0);
+    EXPECT_GE(s["seconds"].get<double>(), 0.0);
+    EXPECT_FALSE(s.contains("skipped")) << "k = 20 is below the trust-region limit";
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls",
+                                             "ir", "zoomout"}));
+  // The table on stdout names every solver.
+  for (const auto& n : names) EXPECT_NE(out_.find(n), std::string::npos) << n;
+}
+
+TEST_F(CompareSolversCli, ConstrainedSolversAgreeAndAreOrthogonal) {
+  ASSERT_EQ(status_, 0) << err_;
+  const nlohmann::json j = Report();
+  const double lbfgs = Solver(j, "ceres-lbfgs")["objective"];
+  for (const char* name : {"ceres-lbfgs", "ceres-trust-region", "wen-yin"}) {
+    const nlohmann::json& s = Solver(j, name);
+    EXPECT_LT(s["orthogonality_error"].get<double>(), 1e-8) << name;
+    EXPECT_NEAR(s["objective"].get<double>(), lbfgs, 1e-4 * lbfgs) << name;
+  }
+  // ICP's Procrustes step returns orthogonal matrices too.
+  EXPECT_LT(Solver(j, "ir")["orthogonality_error"].get<double>(), 1e-8);
+}
+
+TEST_F(CompareSolversCli, LeastSquaresIsTheUnconstrainedMinimum) {
+  ASSERT_EQ(status_, 0) << err_;
+  const nlohmann::json j = Report();
+  const double ls = Solver(j, "ls")["objective"];
+  // ls minimises the same objective without the constraint: nothing is lower.
+  for (const char* name : {"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ir", "zoomout"})
+    EXPECT_LE(ls, Solver(j, name)["objective"].get<double>() * (1 + 1e-12)) << name;
+  // ... and it is not orthogonal on this instance (otherwise the test says nothing).
+  EXPECT_GT(Solver(j, "ls")["orthogonality_error"].get<double>(), 1e-3);
+}
+
+TEST_F(CompareSolversCli, TrustRegionIsSkippedAboveItsLimitUnlessForced) {
+  std::string out, err;
+  // k = 31: just above the limit. Only the JSON of the skipped entry is checked.
+  ASSERT_EQ(RunCommand(kCli + " compare-solvers --k 31 --quiet --samples 300 --report " +
+                           dir_->File("k31.json") + " " + dir_->File("animal.off"),
+                       &out, &err),
+            0)
+      << err;
+  std::ifstream f(dir_->File("k31.json"));
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const nlohmann::json& tr = Solver(j, "ceres-trust-region");
+  EXPECT_EQ(tr["skipped"], "k > 30");
+  EXPECT_TRUE(tr["objective"].is_null());
+  EXPECT_NE(out.find("skipped"), std::string::npos);
+  EXPECT_TRUE(Solver(j, "ceres-lbfgs")["objective"].is_number());
+}
+
+TEST_F(CompareSolversCli, BadInputWritesNoReport) {
+  std::string out, err;
+  EXPECT_EQ(RunCommand(kCli + " compare-solvers --k 1 --report " + dir_->File("bad.json") + " " +
+                           dir_->File("animal.off"),
+                       &out, &err),
+            1);
+  EXPECT_EQ(err, "pcofm: --k: must be at least 2\n");
+  EXPECT_EQ(RunCommand(kCli + " compare-solvers --report " + dir_->File("bad.json") + " " +
+                           dir_->File("missing.off"),
+                       &out, &err),
+            1);
+  EXPECT_EQ(out, "");
+  EXPECT_FALSE(std::filesystem::exists(dir_->File("bad.json")));
+  EXPECT_EQ(RunCommand(kCli + " compare-solvers --frobnicate " + dir_->File("animal.off"), &out,
+                       &err),
+            2);
+}
+
+}  // namespace
+}  // namespace pcofm
