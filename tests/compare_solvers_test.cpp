@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pcofm/bend.h"
 #include "pcofm/mesh_io.h"
 #include "pcofm/pipeline.h"
 #include "pcofm/shapes.h"
@@ -22,10 +23,14 @@ using testing::TempDir;
 
 const std::string kCli = PCOFM_CLI;
 
+// Bent, so that no orthogonal C satisfies every constraint exactly (on the exactly
+// mirror-symmetric unbent mesh every solver reaches f = 0 up to rounding).
 Mesh SmallAnimal() {
   AnimalOptions ao;
   ao.target_vertices = 1500;
-  return MakeMirrorAnimal(ao).mesh;
+  return BendNearIsometric(MakeMirrorAnimal(ao),
+                           {{"front_left_leg", 0.5}, {"tail", 0.6}, {"neck", 0.3}})
+      .mesh;
 }
 
 TEST(BuildSymmetryProblem, ReproducesThePipelinesC1) {
@@ -58,7 +63,8 @@ class CompareSolversCli : public ::testing::Test {
     dir_ = new TempDir;
     SaveMesh(dir_->File("animal.off"), SmallAnimal());
     std::string err;
-    status_ = RunCommand(kCli + " compare-solvers --k 20 --quiet --report " +
+    // k = 24: below the trust-region limit (25), above zoomout's start (20).
+    status_ = RunCommand(kCli + " compare-solvers --k 24 --quiet --report " +
                              dir_->File("report.json") + " " + dir_->File("animal.off"),
                          &out_, &err);
     err_ = err;
@@ -99,7 +105,7 @@ TEST_F(CompareSolversCli, ReportHasTheDocumentedShape) {
   std::sort(keys.begin(), keys.end());
   EXPECT_EQ(keys, (std::vector<std::string>{"k", "mesh", "solvers"}));
   EXPECT_EQ(j["mesh"], dir_->File("animal.off"));
-  EXPECT_EQ(j["k"], 20);
+  EXPECT_EQ(j["k"], 24);
   ASSERT_TRUE(j["solvers"].is_array());
   std::vector<std::string> names;
   for (const auto& s : j["solvers"]) {
@@ -112,7 +118,7 @@ TEST_F(CompareSolversCli, ReportHasTheDocumentedShape) {
     EXPECT_TRUE(s["iterations"].is_number_integer()) << s["name"];
     EXPECT_GE(s["objective"].get<double>(), 0.0);
     EXPECT_GE(s["seconds"].get<double>(), 0.0);
-    EXPECT_FALSE(s.contains("skipped")) << "k = 20 is below the trust-region limit";
+    EXPECT_FALSE(s.contains("skipped")) << "k = 24 is below the trust-region limit";
   }
   EXPECT_EQ(names, (std::vector<std::string>{"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls",
                                              "ir", "zoomout"}));
@@ -146,16 +152,16 @@ TEST_F(CompareSolversCli, LeastSquaresIsTheUnconstrainedMinimum) {
 
 TEST_F(CompareSolversCli, TrustRegionIsSkippedAboveItsLimitUnlessForced) {
   std::string out, err;
-  // k = 31: just above the limit. Only the JSON of the skipped entry is checked.
-  ASSERT_EQ(RunCommand(kCli + " compare-solvers --k 31 --quiet --samples 300 --report " +
-                           dir_->File("k31.json") + " " + dir_->File("animal.off"),
+  // k = 26: just above the limit.
+  ASSERT_EQ(RunCommand(kCli + " compare-solvers --k 26 --quiet --samples 300 --report " +
+                           dir_->File("k26.json") + " " + dir_->File("animal.off"),
                        &out, &err),
             0)
       << err;
-  std::ifstream f(dir_->File("k31.json"));
+  std::ifstream f(dir_->File("k26.json"));
   const nlohmann::json j = nlohmann::json::parse(f);
   const nlohmann::json& tr = Solver(j, "ceres-trust-region");
-  EXPECT_EQ(tr["skipped"], "k > 30");
+  EXPECT_EQ(tr["skipped"], "k > 25");
   EXPECT_TRUE(tr["objective"].is_null());
   EXPECT_NE(out.find("skipped"), std::string::npos);
   EXPECT_TRUE(Solver(j, "ceres-lbfgs")["objective"].is_number());
@@ -174,9 +180,9 @@ TEST_F(CompareSolversCli, BadInputWritesNoReport) {
             1);
   EXPECT_EQ(out, "");
   EXPECT_FALSE(std::filesystem::exists(dir_->File("bad.json")));
-  EXPECT_EQ(RunCommand(kCli + " compare-solvers --frobnicate " + dir_->File("animal.off"), &out,
-                       &err),
-            2);
+  EXPECT_EQ(
+      RunCommand(kCli + " compare-solvers --frobnicate " + dir_->File("animal.off"), &out, &err),
+      2);
 }
 
 }  // namespace

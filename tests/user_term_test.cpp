@@ -33,9 +33,9 @@ pcofm::SolverResult SolveWithPrior(const Eigen::MatrixXd& A, const Eigen::Matrix
                                    const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& P) {
   const int k = static_cast<int>(A.rows());
   pcofm::FunctionalMapProblem problem(k);
-  problem.AddDescriptorTerm("descriptors", A, B);                 // ||C A - B||^2
+  problem.AddDescriptorTerm("descriptors", A, B);                    // ||C A - B||^2
   problem.AddLaplacianCommutativity("laplacian", eigenvalues, 0.1);  // 0.1 ||C R - R C||^2
-  problem.AddTerm("prior", std::make_shared<PriorTerm>(P), 0.5);  // 0.5 ||C - P||^2
+  problem.AddTerm("prior", std::make_shared<PriorTerm>(P), 0.5);     // 0.5 ||C - P||^2
   pcofm::SolverOptions options;  // ceres-lbfgs on the orthogonal group
   return pcofm::OptimizeMap(problem, options);
 }

@@ -30,10 +30,11 @@ namespace pcofm::cli {
 namespace {
 
 // Above this k ceres-trust-region is skipped unless --force: its dense Jacobian has
-// (k q + k^2) x k^2 entries (q: stored constraint columns) and its time grows like
-// k^6. Measured on this 2-core machine (docs/solvers.md): ~2 s at k = 30 on the
-// solvers benchmark (q = 3k), over 2 s beyond.
-constexpr int kTrustRegionMaxK = 30;
+// (k q + k^2) x k^2 entries (q: stored constraint columns, at most 2k) and its time
+// grows like k^6. Measured on the 2-core development machine (docs/solvers.md): on
+// the solvers benchmark (q = 3k) 1.1 s at k = 25, 2.2 s at 26, 5.4 s at 30 (wall
+// clock, medians of 3).
+constexpr int kTrustRegionMaxK = 25;
 
 const char kUsage[] =
     R"(usage: pcofm compare-solvers MESH [--k N] [--report FILE.json] [--samples N]
@@ -62,8 +63,9 @@ options:
   --samples N        vertices ICP (ir) and ZoomOut work on (default: the
                      pipeline's zoomout_samples, 2000; 0 = all vertices, slow
                      on large meshes)
-  --force            also run ceres-trust-region above k = 30 (its dense
-                     Jacobian makes it slow: seconds at k = 30, minutes at 60)
+  --force            also run ceres-trust-region above k = 25 (its dense
+                     Jacobian makes its time grow like k^6: ~1 s at k = 25,
+                     ~5 s at 30, ~40 s at 40)
   --options FILE     pipeline options file (as pcofm detect)
   --set NAME=VALUE   one pipeline option (as pcofm detect; repeatable)
   --quiet            no progress on stderr
@@ -174,9 +176,14 @@ int RunCompareSolvers(const std::vector<std::string>& args) {
         break;
       case SolverType::kZoomOut:
         row.result = OptimizeMap(problem, o, start);
-        row.note = "ceres-lbfgs at k = " + std::to_string(o.zoomout.start_k) + ", ZoomOut to k = " +
-                   std::to_string(k) + " (step " + std::to_string(o.zoomout.step) + ", " +
-                   sample_text + "); objective at k = " + std::to_string(k);
+        if (o.zoomout.start_k < k)
+          row.note = "ceres-lbfgs at k = " + std::to_string(o.zoomout.start_k) +
+                     ", ZoomOut to k = " + std::to_string(k) + " (step " +
+                     std::to_string(o.zoomout.step) + ", " + sample_text +
+                     "); objective at k = " + std::to_string(k);
+        else
+          row.note = "k <= zoomout start " + std::to_string(o.zoomout.start_k) +
+                     ": ceres-lbfgs alone, no ZoomOut step; objective at k = " + std::to_string(k);
         break;
       default:
         row.result = OptimizeMap(problem, o, start);
