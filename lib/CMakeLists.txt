@@ -4,9 +4,18 @@ add_library(pcofm::pcofm ALIAS pcofm)
 target_include_directories(pcofm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Header-only and build-only dependencies are wrapped in BUILD_INTERFACE so that
+# the installed package (cmake/install.cmake) does not ask consumers for them;
+# what a static pcofm links against stays in its link interface, and CHOLMOD
+# becomes pcofm::cholmod, defined by pcofmConfig.cmake.
 target_link_libraries(pcofm
   PUBLIC pcofm_manifolds Eigen3::Eigen Ceres::ceres
-  PRIVATE pcofm_warnings Spectra::Spectra CGAL::CGAL glog::glog nanoflann::nanoflann nlohmann_json::nlohmann_json
-          LibLZMA::LibLZMA pcofm_cholmod Threads::Threads)
+  PRIVATE $<BUILD_INTERFACE:pcofm_warnings> $<BUILD_INTERFACE:Spectra::Spectra> CGAL::CGAL glog::glog
+          $<BUILD_INTERFACE:nanoflann::nanoflann> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+          LibLZMA::LibLZMA $<BUILD_INTERFACE:pcofm_cholmod> Threads::Threads)
+get_target_property(_pcofm_type pcofm TYPE)
+if(_pcofm_type STREQUAL "STATIC_LIBRARY")
+  target_link_libraries(pcofm INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:pcofm::cholmod>>)
+endif()
 # CGAL is header-only here; keep its assertions out of Release builds.
 target_compile_definitions(pcofm PRIVATE $<$<CONFIG:Release>:CGAL_NDEBUG>)

@@ -11,6 +11,7 @@ PCOFM_PACKAGES=(
   libeigen3-dev libspectra-dev libceres-dev libgoogle-glog-dev libgflags-dev
   libcgal-dev libsuitesparse-dev libnanoflann-dev liblzma-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-scipy
 )
 
 pcofm_install_deps() {
@@ -30,6 +31,7 @@ pcofm_install_deps() {
 }
 
 pcofm_build() {
-  cmake -S "$PCOFM_ROOT" -B "$PCOFM_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  # The Python module and its tests are part of CI (-DPCOFM_BUILD_PYTHON=OFF to skip).
+  cmake -S "$PCOFM_ROOT" -B "$PCOFM_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPCOFM_BUILD_PYTHON=ON "$@" >/dev/null
   cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS"
 }

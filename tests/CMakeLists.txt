@@ -21,3 +21,11 @@ foreach(src ${PCOFM_TESTS})
     PCOFM_CLI="$<TARGET_FILE:pcofm_cli>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The installed CMake package, used by an outside project (tests/install_consumer).
+add_test(NAME InstallConsumer
+  COMMAND ${CMAKE_COMMAND} -DREPO_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run_test.cmake)
+set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 300)

@@ -1,0 +1,91 @@
+"""detect_symmetry end to end, on a bent mirror-built animal whose intrinsic
+symmetry is known, and against the CLI on the same mesh."""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import pcofm
+from conftest import SMALL, fraction_close
+
+
+@pytest.fixture(scope="module")
+def detected(animal):
+    stages = []
+    result = pcofm.detect_symmetry(animal["V"], animal["F"], options=SMALL,
+                                   progress=lambda name, seconds: stages.append(name))
+    return result, stages
+
+
+def test_finds_the_known_symmetry(animal, detected):
+    result, _ = detected
+    V, F, truth = animal["V"], animal["F"], animal["symmetry"]
+    T = result.vertex_map
+    assert T.dtype == np.int32 and T.shape == (len(V),)
+    assert result.reliable and result.confidence >= 0.5
+    assert fraction_close(V, F, T, truth, tol=0.05) > 0.9
+    C = result.functional_map
+    assert C.shape == (60, 60)
+    assert pcofm.orthogonality_error(C) < 0.5
+    assert result.pairs.ndim == 2 and result.pairs.shape[1] == 2 and len(result.pairs) >= 1
+    # Each pair of P1 is (close to) a pair of the true map.
+    for a, b in result.pairs:
+        d = pcofm.geodesic_distance(V, F, [int(truth[a])])
+        assert d[b] < 0.05 * d.max()
+
+
+def test_report_is_the_cli_report(animal, detected, tmp_path, cli):
+    result, _ = detected
+    report = result.report
+    assert isinstance(report, dict)
+    assert report["path"] == result.path
+    assert report["options"]["basis"]["k"] == 60
+    mesh = str(tmp_path / "animal.off")
+    pcofm.save_mesh(mesh, animal["V"], animal["F"])
+    out_map, out_report = tmp_path / "map.txt", tmp_path / "report.json"
+    args = [cli, "detect", mesh, "--quiet", "--out-map", str(out_map), "--report", str(out_report)]
+    for name, value in SMALL.items():
+        args += ["--set", f"{name}={value}"]
+    subprocess.run(args, check=True)
+    cli_report = json.loads(out_report.read_text())
+    assert sorted(cli_report) == sorted(report)
+    for key in ("options", "counts", "thresholds", "pairs", "stationary", "voted_pairs", "path"):
+        assert cli_report[key] == report[key], key
+    # The same pipeline: the same map, vertex for vertex.
+    cli_map = np.loadtxt(out_map, dtype=np.int64)
+    assert np.array_equal(cli_map, result.vertex_map)
+
+
+def test_progress_reports_every_stage(detected):
+    result, stages = detected
+    assert stages[:2] == ["prepare", "basis"] and "convert_map" in stages
+    assert [name for name, _ in result.timings][-1] == "total"
+
+
+def test_a_failing_progress_callback_stops_the_run(animal):
+    def stop(stage, seconds):
+        if stage == "basis":
+            raise KeyError("stop here")
+    with pytest.raises(KeyError, match="stop here"):
+        pcofm.detect_symmetry(animal["V"], animal["F"], options=SMALL, progress=stop)
+
+
+def test_prepared_shape_reruns_later_stages(animal, detected):
+    result, _ = detected
+    shape = pcofm.prepare_shape(animal["V"], animal["F"], SMALL)
+    assert shape.basis.k == 60 and shape.hks.shape == (len(animal["V"]), 10)
+    again = pcofm.detect_symmetry(shape, options=SMALL)
+    assert np.array_equal(again.vertex_map, result.vertex_map)
+    # Options as keywords and dotted names are the same thing as a dict.
+    no_vote = pcofm.detect_symmetry(shape, options=SMALL, use_voting=False)
+    assert len(no_vote.voted_pairs) == 0
+    assert no_vote.report["options"]["use_voting"] is False
+
+
+def test_options_helpers():
+    names = [o["name"] for o in pcofm.list_options()]
+    assert "basis.k" in names and "voting.asym_factor" in names
+    d = pcofm.default_options({"voting": {"asym_factor": 0.05}}, **{"basis.k": 7}, lambda_=0.01)
+    assert d["voting"]["asym_factor"] == 0.05 and d["basis"]["k"] == 7 and d["lambda"] == 0.01
+    assert pcofm.default_options()["basis"]["k"] == 100

@@ -1,0 +1,162 @@
+"""The stages on numpy arrays: mesh I/O, Laplacian, basis, descriptors,
+geodesics, functional maps and the solvers."""
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import pcofm
+
+
+def test_load_save_round_trip(tmp_path, sphere):
+    V, F = sphere
+    for name in ("s.off", "s.obj", "s.ply", "s.off.xz"):
+        path = str(tmp_path / name)
+        pcofm.save_mesh(path, V, F)
+        V2, F2 = pcofm.load_mesh(path)
+        assert V2.dtype == np.float64 and V2.shape == V.shape
+        assert F2.dtype == np.int32 and F2.shape == F.shape
+        assert np.array_equal(V2, V) and np.array_equal(F2, F)
+    colors = np.random.default_rng(1).random((len(V), 3))
+    pcofm.save_mesh(str(tmp_path / "c.ply"), V, F, colors=colors, binary=True)
+    assert np.array_equal(pcofm.load_mesh(str(tmp_path / "c.ply"))[0], V)
+
+
+def test_make_shape_has_exact_mirror_symmetry():
+    s = pcofm.make_shape("humanoid", target_vertices=1500)
+    V, T = s["V"], s["symmetry"]
+    assert set(s) >= {"V", "F", "symmetry", "limbs", "limb_of_vertex", "kind"}
+    assert np.array_equal(V[T], V * [-1, 1, 1])
+    assert np.array_equal(T[T], np.arange(len(V)))
+    assert "left_arm" in s["limbs"]
+    with pytest.raises(pcofm.Error, match="kind"):
+        pcofm.make_shape("dragon")
+    with pytest.raises(pcofm.Error, match="no limb 'wing'"):
+        pcofm.make_shape("animal", 2000, bends=[("wing", 0.3)])
+
+
+def test_laplacian(sphere):
+    V, F = sphere
+    W, M = pcofm.laplacian(V, F)
+    import scipy.sparse
+    assert scipy.sparse.issparse(W) and W.shape == (len(V), len(V))
+    assert abs(W - W.T).max() < 1e-12
+    assert np.abs(W @ np.ones(len(V))).max() < 1e-10
+    assert M.shape == (len(V),) and abs(M.sum() - pcofm.surface_area(V, F)) < 1e-12
+    (rows, cols, values, n), _ = pcofm.laplacian(V, F, sparse=False)
+    assert n == len(V) and len(rows) == len(cols) == len(values) == W.nnz
+
+
+def test_eigenbasis_and_descriptors(sphere):
+    V, F = sphere
+    basis = pcofm.eigenbasis(V, F, k=20)
+    evals, evecs = basis
+    assert evals.shape == (20,) and evecs.shape == (len(V), 20)
+    _, M = pcofm.laplacian(V, F)
+    assert np.allclose(basis.weights, M)
+    assert np.allclose(evecs.T @ (M[:, None] * evecs), np.eye(20), atol=1e-8)
+    # The unit sphere: l (l + 1) with multiplicity 2 l + 1.
+    assert np.allclose(evals[1:4], 2, rtol=0.02) and np.allclose(evals[4:9], 6, rtol=0.02)
+    assert np.allclose(basis.project(evecs[:, 3]), np.eye(20)[3], atol=1e-8)
+    plain = pcofm.eigenbasis(V, F, k=20, normalization="none")
+    assert np.allclose(plain.weights, 1)
+    h = pcofm.hks(basis, num_scales=5)
+    w = pcofm.wks(basis, num_energies=12)
+    assert h.shape == (len(V), 5) and w.shape == (len(V), 12)
+    # Normalised: mass-weighted column means are 1.
+    assert np.allclose(M @ h / M.sum(), 1) and np.allclose(M @ w / M.sum(), 1)
+    # From arrays, the same.
+    again = pcofm.Eigenbasis(evals, evecs, basis.weights)
+    assert np.array_equal(pcofm.hks(again, num_scales=5), h)
+
+
+def test_descriptors_are_symmetric(animal):
+    V, F, T = animal["V"], animal["F"], animal["symmetry"]
+    basis = pcofm.eigenbasis(V, F, k=30)
+    h = pcofm.hks(basis)
+    assert np.abs(h[T] - h).max() < 0.02 * np.abs(h).max()
+    a = pcofm.agd(V, F, num_sources=40)
+    assert a["agd"].max() == 1.0 and len(a["sources"]) == 40
+    assert a["source_distances"].shape == (len(V), 40)
+    assert np.abs(a["agd"][T] - a["agd"]).mean() < 0.02
+    s = pcofm.sdf(V, F)
+    assert s.shape == (len(V),) and s.max() == 1.0
+
+
+def test_geodesics(sphere):
+    V, F = sphere
+    d_heat = pcofm.geodesic_distance(V, F, [0])
+    d_dijkstra = pcofm.geodesic_distance(V, F, [0], method="dijkstra")
+    exact = np.arccos(np.clip(V @ V[0] / np.linalg.norm(V, axis=1), -1, 1))
+    assert np.abs(d_heat - exact).max() < 0.05 * np.pi
+    assert np.all(d_dijkstra >= exact - 1e-9)
+    both = pcofm.geodesic_distance(V, F, [0, 5], per_source=True)
+    assert both.shape == (len(V), 2)
+    assert np.allclose(pcofm.geodesic_distance(V, F, [0, 5]), both.min(axis=1), atol=0.05)
+    heat = pcofm.HeatGeodesics(V, F)
+    assert np.allclose(heat.distance([0]), d_heat)
+    assert np.allclose(heat.distance_matrix([0, 5]), both)
+
+
+def true_map(animal, k=30):
+    V, F, T = animal["V"], animal["F"], animal["symmetry"]
+    basis = pcofm.eigenbasis(V, F, k=k)
+    C = pcofm.pointwise_to_functional(T, basis.eigenvectors, basis.weights)
+    return basis, C
+
+
+def test_functional_map_round_trip(animal):
+    basis, C = true_map(animal)
+    T = animal["symmetry"]
+    assert C.shape == (30, 30)
+    assert pcofm.orthogonality_error(C) < 0.3
+    back = pcofm.functional_to_pointwise(pcofm.project_to_orthogonal(C), basis.eigenvectors)
+    assert np.mean(back == T) > 0.5
+
+
+@pytest.mark.parametrize("solver", ["ceres-lbfgs", "wen-yin", "ls", "ceres-trust-region"])
+def test_optimize_map_recovers_the_true_map(animal, solver):
+    basis, C = true_map(animal, k=12)
+    C = pcofm.project_to_orthogonal(C)
+    A = np.random.default_rng(2).standard_normal((12, 40))
+    evals = basis.eigenvalues / basis.eigenvalues.max()
+    C_hat, stats = pcofm.optimize_map(A, C @ A, evals, laplacian_weight=0.0, solver=solver)
+    assert stats["solver"] == solver
+    assert np.abs(C_hat - C).max() < 1e-4, stats
+    assert stats["objective"] < 1e-6
+    if solver != "ls":
+        assert stats["orthogonality_error"] < 1e-8
+    assert [t["name"] for t in stats["breakdown"]] == ["descriptors", "laplacian"]
+
+
+def test_problem_terms_and_weights(animal):
+    basis, C = true_map(animal, k=10)
+    p = pcofm.FunctionalMapProblem(10)
+    A = np.random.default_rng(3).standard_normal((10, 15))
+    p.add_descriptor_term("d", A, A)
+    p.add_laplacian_commutativity("lap", basis.eigenvalues, 0.5)
+    assert p.term_names == ["d", "lap"] and p.weight("lap") == 0.5
+    f, g = p.evaluate(np.eye(10))
+    assert f == pytest.approx(0) and g.shape == (10, 10)
+    p.set_weight("lap", 0.0)
+    p.remove_term("d")
+    assert p.term_names == ["lap"]
+    C1, stats = p.solve(solver="ir", basis=basis, start=pcofm.project_to_orthogonal(C))
+    assert stats["solver"] == "ir" and C1.shape == (10, 10)
+
+
+def test_long_calls_release_the_gil(animal):
+    V, F = animal["V"], animal["F"]
+    done = []
+    t = threading.Thread(target=lambda: done.append(pcofm.eigenbasis(V, F, k=60)))
+    start = time.perf_counter()
+    t.start()
+    count = 0
+    while t.is_alive():
+        count += 1
+    elapsed = time.perf_counter() - start
+    t.join()
+    assert done and done[0].k == 60
+    # With the GIL held by the solve, this loop would not have run meanwhile.
+    assert elapsed < 0.05 or count > 1000 * elapsed, (count, elapsed)
