@@ -16,7 +16,9 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(PCOFM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 file(GLOB PCOFM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(pcofm_python ${PCOFM_PYTHON_SOURCES})
+# NO_EXTRAS: no LTO (a slow serial link on 2 cores for no measurable gain: the work is
+# in the static library, built without LTO) and no stripping.
+pybind11_add_module(pcofm_python NO_EXTRAS ${PCOFM_PYTHON_SOURCES})
 set_target_properties(pcofm_python PROPERTIES
   OUTPUT_NAME _pcofm
   LIBRARY_OUTPUT_DIRECTORY ${PCOFM_PYTHON_DIR}/pcofm)

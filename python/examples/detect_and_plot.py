@@ -23,7 +23,9 @@ import pcofm
 
 
 def plot_mesh(ax, V, F, vertex_colors, title, elev, azim):
-    """A coloured triangle mesh on a 3-D axis (face colour = mean of its corners)."""
+    """A coloured triangle mesh on a 3-D axis (face colour = mean of its corners).
+    The demo shapes are y-up; matplotlib's 3-D axes are z-up, hence (z, x, y)."""
+    V = V[:, [2, 0, 1]]
     faces = Poly3DCollection(V[F], facecolors=vertex_colors[F].mean(axis=1), linewidths=0)
     ax.add_collection3d(faces)
     lo, hi = V.min(axis=0), V.max(axis=0)
@@ -60,7 +62,7 @@ def main():
     T = result.vertex_map
     print(f"path {result.path}, confidence {result.confidence:.2f}, "
           f"{len(result.pairs)} symmetric pairs, "
-          f"{result.report['stages']['seconds_total']:.1f} s")
+          f"{result.report['seconds_total']:.1f} s")
 
     # 3. Colour: v and T[v] share a hue; the two halves differ in lightness.
     colors = pcofm.symmetry_colors(V, F, T)
@@ -70,12 +72,12 @@ def main():
     cmap = matplotlib.colormaps["coolwarm"]
 
     # 4. Plot.
-    fig = plt.figure(figsize=(12, 4))
+    fig = plt.figure(figsize=(12, 4.5))
     views = [(colors, "symmetry colours", 20, -60), (colors, "other side", 20, 120),
              (cmap(f[T])[:, :3], "x rank pulled back by T", 20, -60)]
     for i, (c, title, elev, azim) in enumerate(views):
         plot_mesh(fig.add_subplot(1, 3, i + 1, projection="3d"), V, F, c, title, elev, azim)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0, right=1, bottom=0, top=0.92, wspace=0)
     fig.savefig(args.out, dpi=80)
     print(f"wrote {args.out}")
 

@@ -99,8 +99,9 @@ void BindMaps(py::module_& m) {
           "add_descriptor_term",
           [](FunctionalMapProblem& p, const std::string& name, py::handle A, py::handle B,
              double weight) {
-            p.AddDescriptorTerm(name, ToRealMatrix(A, "A", p.k(), -1),
-                                ToRealMatrix(B, "B", p.k(), -1), weight);
+            const Eigen::MatrixXd a = ToRealMatrix(A, "A", p.k(), -1);
+            const Eigen::MatrixXd b = ToRealMatrix(B, "B", p.k(), -1);
+            p.AddDescriptorTerm(name, a, b, weight);
           },
           py::arg("name"), py::arg("A"), py::arg("B"), py::arg("weight") = 1.0,
           "||C A - B||^2, A and B k x q.")
@@ -108,8 +109,9 @@ void BindMaps(py::module_& m) {
           "add_region_term",
           [](FunctionalMapProblem& p, const std::string& name, py::handle A, py::handle B,
              double weight) {
-            p.AddRegionTerm(name, ToRealMatrix(A, "A", p.k(), -1), ToRealMatrix(B, "B", p.k(), -1),
-                            weight);
+            const Eigen::MatrixXd a = ToRealMatrix(A, "A", p.k(), -1);
+            const Eigen::MatrixXd b = ToRealMatrix(B, "B", p.k(), -1);
+            p.AddRegionTerm(name, a, b, weight);
           },
           py::arg("name"), py::arg("A"), py::arg("B"), py::arg("weight") = 1.0,
           "||C A - B||^2 for region indicator columns (kind 'region').")
@@ -126,8 +128,9 @@ void BindMaps(py::module_& m) {
           "add_operator_commutativity",
           [](FunctionalMapProblem& p, const std::string& name, py::handle X, py::handle Y,
              double weight) {
-            p.AddOperatorCommutativity(name, ToRealMatrix(X, "X", p.k(), p.k()),
-                                       ToRealMatrix(Y, "Y", p.k(), p.k()), weight);
+            const Eigen::MatrixXd x = ToRealMatrix(X, "X", p.k(), p.k());
+            const Eigen::MatrixXd y = ToRealMatrix(Y, "Y", p.k(), p.k());
+            p.AddOperatorCommutativity(name, x, y, weight);
           },
           py::arg("name"), py::arg("X"), py::arg("Y"), py::arg("weight") = 1.0,
           "||C X - Y C||^2, X and Y k x k.")

@@ -101,9 +101,10 @@ Eigen::VectorXd ToRealVector(py::handle obj, const std::string& name, Eigen::Ind
 std::vector<int> ToIndices(py::handle obj, const std::string& name, Eigen::Index bound,
                            bool allow_empty, Eigen::Index size) {
   py::array a = AsArray(obj, name);
-  CheckInteger(a, name);
   if (a.ndim() > 1) throw Error(name, "expected a 1-D array, got shape " + ShapeString(a));
   if (a.size() == 0 && !allow_empty) throw Error(name, "is empty");
+  if (a.size() == 0) return {};  // [] is float64 to numpy: no dtype to check
+  CheckInteger(a, name);
   if (size >= 0 && a.size() != size)
     throw Error(name, "expected " + std::to_string(size) + " indices, got " +
                           std::to_string(a.size()));

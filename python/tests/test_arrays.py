@@ -111,7 +111,7 @@ def test_bad_basis_and_maps(sphere):
     with pytest.raises(pcofm.Error, match="C: has a non-finite value"):
         pcofm.functional_to_pointwise(np.full((10, 10), np.nan), basis.eigenvectors)
     p = pcofm.FunctionalMapProblem(10)
-    with pytest.raises(pcofm.Error, match=r"A: expected shape \(10, m\), got shape \(9, 4\)"):
+    with pytest.raises(pcofm.Error, match=r"A: expected shape \(10, n\), got shape \(9, 4\)"):
         p.add_descriptor_term("d", np.ones((9, 4)), np.ones((9, 4)))
     p.add_descriptor_term("d", np.ones((10, 4)), np.ones((10, 4)))
     with pytest.raises(pcofm.Error, match="^d: a term with this name already exists$"):

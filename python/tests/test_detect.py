@@ -40,6 +40,8 @@ def test_report_is_the_cli_report(animal, detected, tmp_path, cli):
     report = result.report
     assert isinstance(report, dict)
     assert report["path"] == result.path
+    assert report["counts"]["pairs_p1"] == len(result.pairs)
+    assert report["counts"]["voted_pairs_p2"] == len(result.voted_pairs)
     assert report["options"]["basis"]["k"] == 60
     mesh = str(tmp_path / "animal.off")
     pcofm.save_mesh(mesh, animal["V"], animal["F"])
