@@ -3,7 +3,7 @@
 // Builds the problem the pipeline solves for C1 (Eq. 6: HKS/WKS descriptors,
 // the regions of the detected symmetric pairs, the Laplacian commutativity) on
 // a bent mirror-built humanoid, truncated to the leading k x k block (default
-// k = 30: ceres-trust-region forms dense Jacobians that grow like k^4), and
+// k = 24: ceres-trust-region forms dense Jacobians that grow like k^4), and
 // solves it with each solver from the same start. Prints one row per solver:
 // objective, ||C^T C - I||, det C, iterations, seconds, and the accuracy of
 // the pointwise map of C (fraction of vertices within 5% of the diameter of
@@ -33,7 +33,7 @@
 #include "pcofm/solvers.h"
 
 int main(int argc, char** argv) {
-  int k = 30;
+  int k = 24;
   for (int i = 1; i + 1 < argc; ++i)
     if (std::string(argv[i]) == "--k") k = std::atoi(argv[i + 1]);
 
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
       continue;
     }
     // ZoomOut's C is a pointwise map pushed to functions: only nearly orthogonal.
-    const double orthogonality_tolerance = type == pcofm::SolverType::kZoomOut ? 0.5 * k : 1e-6;
+    const double orthogonality_tolerance = type == pcofm::SolverType::kZoomOut ? 0.1 : 1e-6;
     if (!(r.orthogonality_error < orthogonality_tolerance)) {
       std::printf("FAILED: %s: C is not orthogonal\n", r.solver.c_str());
       ok = false;

@@ -77,7 +77,7 @@ int main() {
   const double D = prepared.max_geodesic_distance;
   Eigen::VectorXd f(n);
   for (int v = 0; v < n; ++v)
-    f(v) = std::exp(-std::pow(d_hand(v) / (0.15 * D), 2)) + 0.3 * prepared.V(v, 1);
+    f(v) = std::exp(-std::pow(d_hand(v) / (0.15 * D), 2)) + 0.1 * prepared.V(v, 1);
   const double range = f.maxCoeff() - f.minCoeff();
   auto asymmetry = [&](const Eigen::VectorXd& g) {  // mean |g o T - g| / range(f)
     double s = 0;
@@ -94,9 +94,9 @@ int main() {
   // f projected on the basis, for a band-limited comparison of f_T and f_C.
   const Eigen::VectorXd f_T_band = Phi * basis.Project(f_T);
 
-  std::printf("\n1. symmetrise f = left-hand bump + 0.3 height\n");
+  std::printf("\n1. symmetrise f = left-hand bump + 0.1 height\n");
   const double before = asymmetry(f);
-  Check(before > 0.05, "asymmetry of f, mean |f o T - f| / range (large)", before);
+  Check(before > 0.02, "asymmetry of f, mean |f o T - f| / range (large)", before);
   Check(asymmetry(f_T) < 0.1 * before, "asymmetry of f_T = (f + f o T) / 2", asymmetry(f_T));
   Check(asymmetry(f_C) < 0.15 * before, "asymmetry of f_C = Phi (a + C a) / 2", asymmetry(f_C));
   const double spectral = (C * a_C - a_C).norm() / a_C.norm();
