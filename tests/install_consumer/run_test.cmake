@@ -1,15 +1,12 @@
 # The InstallConsumer test: install the current build tree into a fresh prefix,
 # then configure, build and run tests/install_consumer against that prefix.
 # cmake -DREPO_DIR=... -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCXX_COMPILER=...
-#       [-DLAUNCHER=ccache] [-DBUILD_TYPE=Release] -P run_test.cmake
+#       [-DLAUNCHER=ccache] [-DBUILD_TYPE=] -P run_test.cmake
 foreach(var REPO_DIR BUILD_DIR SOURCE_DIR WORK_DIR CXX_COMPILER)
   if(NOT ${var})
     message(FATAL_ERROR "run_test.cmake: -D${var}=... is required")
   endif()
 endforeach()
-if(NOT BUILD_TYPE)
-  set(BUILD_TYPE Release)
-endif()
 
 function(run what)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -43,8 +40,12 @@ foreach(f ${cmake_files})
   endforeach()
 endforeach()
 
+# The consumer's one file is built without optimisation: it only calls into the
+# (optimised) library, and pcofm's headers cost ~15 s of template work per
+# translation unit at -O0, three times that at -O2.
 set(configure_args -S "${SOURCE_DIR}" -B "${WORK_DIR}/build" "-DCMAKE_PREFIX_PATH=${prefix}"
-    "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}")
+    "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
+    -DCGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE=TRUE)
 if(LAUNCHER)
   list(APPEND configure_args "-DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER}")
 endif()
