@@ -94,12 +94,12 @@ int main(int argc, char** argv) {
   for (pcofm::SolverType type : pcofm::AllSolverTypes()) {
     pcofm::SolverOptions so;
     so.solver = type;
-    so.basis = &basis;             // ir and zoomout alternate with pointwise maps
-    so.zoomout.start_k = k / 2;    // zoomout: solve the leading k/2 block, then grow
+    so.basis = &basis;           // ir and zoomout alternate with pointwise maps
+    so.zoomout.start_k = k / 2;  // zoomout: solve the leading k/2 block, then grow
     const pcofm::SolverResult r = pcofm::OptimizeMap(problem, so);
-    std::printf("%-20s %12.6g %10.2e %+5.0f %6d %8.3f %8.1f%%  %s\n", r.solver.c_str(),
-                r.objective, r.orthogonality_error, r.determinant, r.iterations, r.seconds,
-                100 * accuracy(r.C), r.termination.c_str());
+    std::printf("%-20s %12.6g %10.2e %+5.0f %6d %8.3f %8.1f%%  %s\n", r.solver.c_str(), r.objective,
+                r.orthogonality_error, r.determinant, r.iterations, r.seconds, 100 * accuracy(r.C),
+                r.termination.c_str());
     if (type == pcofm::SolverType::kLeastSquares) {
       ls_objective = r.objective;
       continue;

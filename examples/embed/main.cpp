@@ -69,8 +69,8 @@ int main() {
   double best = -1e300;
   for (int v = 0; v < n; ++v) {
     if (shape.limb_of_vertex[v] != arm) continue;
-    const double along = (shape.mesh.V.row(v).transpose() - shape.limbs[arm].root)
-                             .dot(shape.limbs[arm].direction);
+    const double along =
+        (shape.mesh.V.row(v).transpose() - shape.limbs[arm].root).dot(shape.limbs[arm].direction);
     if (along > best) best = along, hand = v;
   }
   const Eigen::VectorXd d_hand = prepared.heat->Distance({hand});
@@ -117,8 +117,8 @@ int main() {
     ++labelled;
     if ((x > 0) == (side[v] > 0)) ++correct;
   }
-  std::printf("\n2. left/right labels from one left landmark (vertex %d) and its mirror %d\n",
-              hand, T[hand]);
+  std::printf("\n2. left/right labels from one left landmark (vertex %d) and its mirror %d\n", hand,
+              T[hand]);
   Check(shape.mesh.V(hand, 0) > 0 && shape.mesh.V(T[hand], 0) < 0,
         "the landmark's mirror is on the right (x of mirror)", shape.mesh.V(T[hand], 0));
   Check(swapped > 0.95 * n, "fraction of vertices whose label T swaps",

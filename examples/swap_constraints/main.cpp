@@ -50,8 +50,8 @@ double Accuracy(const pcofm::PreparedShape& shape, const std::vector<int>& T,
 }
 
 double Solve(const char* title, const pcofm::FunctionalMapProblem& problem,
-             const pcofm::PreparedShape& shape, const std::vector<int>& truth,
-             Eigen::MatrixXd* C, bool warm_start) {
+             const pcofm::PreparedShape& shape, const std::vector<int>& truth, Eigen::MatrixXd* C,
+             bool warm_start) {
   pcofm::SolverOptions options;  // ceres-lbfgs
   const pcofm::SolverResult r = warm_start && C->size() > 0
                                     ? pcofm::OptimizeMap(problem, options, *C)
@@ -104,17 +104,16 @@ int main() {
   pcofm::FunctionalMapProblem problem(basis.k());
   problem.AddDescriptorTerm("descriptors", descriptors.A, descriptors.B, options.descriptor_weight);
   problem.AddRegionTerm("regions", regions.A, regions.B, options.region_weight);
-  problem.AddLaplacianCommutativity("laplacian",
-                                    basis.eigenvalues / basis.eigenvalues.maxCoeff(), options.lambda);
+  problem.AddLaplacianCommutativity("laplacian", basis.eigenvalues / basis.eigenvalues.maxCoeff(),
+                                    options.lambda);
 
   Eigen::MatrixXd C;
   const double with_regions =
       Solve("1. the pipeline's terms", problem, prepared, shape.symmetry, &C, false);
 
   problem.RemoveTerm("regions");
-  const double without =
-      Solve("2. regions removed: descriptors + laplacian only", problem, prepared, shape.symmetry,
-            &C, false);
+  const double without = Solve("2. regions removed: descriptors + laplacian only", problem,
+                               prepared, shape.symmetry, &C, false);
 
   // User landmarks: the tips of two left legs and the nose, each with its
   // partner (the nose is its own partner: a stationary point). A user would
@@ -126,8 +125,8 @@ int main() {
     double best = -1;
     for (int v = 0; v < static_cast<int>(mesh.V.rows()); ++v) {
       if (shape.limb_of_vertex[v] != l) continue;
-      const double along = (shape.mesh.V.row(v).transpose() - shape.limbs[l].root)
-                               .dot(shape.limbs[l].direction);
+      const double along =
+          (shape.mesh.V.row(v).transpose() - shape.limbs[l].root).dot(shape.limbs[l].direction);
       if (along > best) best = along, tip = v;
     }
     landmarks.emplace_back(tip, shape.symmetry[tip]);
@@ -145,9 +144,8 @@ int main() {
   }
   const pcofm::ConstraintColumns user = pcofm::RegionalConstraints(basis, disks, 2);
   problem.AddRegionTerm("landmarks", user.A, user.B, 1.0);
-  const double with_landmarks =
-      Solve("3. user landmarks instead of the pipeline's regions", problem, prepared,
-            shape.symmetry, &C, false);
+  const double with_landmarks = Solve("3. user landmarks instead of the pipeline's regions",
+                                      problem, prepared, shape.symmetry, &C, false);
   const double landmark_value = TermValue(problem, C, "landmarks");
 
   problem.SetWeight("landmarks", 4.0);
@@ -156,10 +154,11 @@ int main() {
                                   problem, prepared, shape.symmetry, &C, true);
   const double landmark_value_after = TermValue(problem, C, "landmarks");
 
-  std::printf("\naccuracy: pipeline terms %.1f%%, no regions %.1f%%, landmarks %.1f%%, "
-              "reweighted %.1f%%\nlandmark term: %.4g -> %.4g after reweighting\n",
-              100 * with_regions, 100 * without, 100 * with_landmarks, 100 * reweighted,
-              landmark_value, landmark_value_after);
+  std::printf(
+      "\naccuracy: pipeline terms %.1f%%, no regions %.1f%%, landmarks %.1f%%, "
+      "reweighted %.1f%%\nlandmark term: %.4g -> %.4g after reweighting\n",
+      100 * with_regions, 100 * without, 100 * with_landmarks, 100 * reweighted, landmark_value,
+      landmark_value_after);
   bool ok = true;
   auto check = [&](bool condition, const char* what) {
     if (!condition) std::printf("FAILED: %s\n", what);

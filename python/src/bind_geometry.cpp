@@ -198,7 +198,8 @@ void BindGeometry(py::module_& m) {
                          "The first k Laplace-Beltrami eigenpairs: Phi^T diag(weights) Phi = I.")
       .def(py::init(&MakeBasis), py::arg("eigenvalues"), py::arg("eigenvectors"),
            py::arg("weights") = py::none())
-      .def_property_readonly("eigenvalues", [](const Eigenbasis& b) { return ToNumpy(b.eigenvalues); })
+      .def_property_readonly("eigenvalues",
+                             [](const Eigenbasis& b) { return ToNumpy(b.eigenvalues); })
       .def_property_readonly("eigenvectors",
                              [](const Eigenbasis& b) { return ToNumpy(b.eigenvectors); })
       .def_property_readonly("weights", [](const Eigenbasis& b) { return ToNumpy(b.weights); })
@@ -211,8 +212,9 @@ void BindGeometry(py::module_& m) {
             if (k > b.k()) throw Error("k", "more basis functions requested than the basis holds");
             py::array a = py::array::ensure(f);
             const bool vector = a && a.ndim() == 1;
-            Eigen::MatrixXd F = vector ? Eigen::MatrixXd(ToRealVector(f, "f", b.eigenvectors.rows()))
-                                       : ToRealMatrix(f, "f", b.eigenvectors.rows(), -1);
+            Eigen::MatrixXd F = vector
+                                    ? Eigen::MatrixXd(ToRealVector(f, "f", b.eigenvectors.rows()))
+                                    : ToRealMatrix(f, "f", b.eigenvectors.rows(), -1);
             Eigen::MatrixXd c = b.Project(F, k);
             if (vector) return py::object(ToNumpy(Eigen::VectorXd(c.col(0))));
             return py::object(ToNumpy(c));
@@ -335,8 +337,8 @@ void BindGeometry(py::module_& m) {
     std::unique_ptr<HeatGeodesics> heat;
     Mesh mesh;
   };
-  py::class_<PyHeatGeodesics>(m, "HeatGeodesics",
-                              "Heat-method geodesics with the factorisations kept for many queries.")
+  py::class_<PyHeatGeodesics>(
+      m, "HeatGeodesics", "Heat-method geodesics with the factorisations kept for many queries.")
       .def(py::init([](py::handle V, py::handle F, double time_factor, bool intrinsic_delaunay) {
              auto h = std::make_unique<PyHeatGeodesics>();
              h->mesh = ToMesh(V, F);

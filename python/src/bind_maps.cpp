@@ -214,7 +214,8 @@ void BindMaps(py::module_& m) {
         return ToNumpy(T);
       },
       py::arg("C"), py::arg("source_basis"), py::arg("target_basis") = py::none(),
-      "T (#V_source) with T[y] = argmin_z ||Phi_target[z] - (Phi_source C^T)[y]|| (pointwise_map.h).\n"
+      "T (#V_source) with T[y] = argmin_z ||Phi_target[z] - (Phi_source C^T)[y]|| "
+      "(pointwise_map.h).\n"
       "The bases are eigenvector matrices (#V x >= k); target_basis=None: a self-map.");
   m.def(
       "pointwise_to_functional",
@@ -229,7 +230,8 @@ void BindMaps(py::module_& m) {
       },
       py::arg("preimage"), py::arg("source_basis"), py::arg("target_weights"),
       py::arg("target_basis") = py::none(), py::arg("k") = 0,
-      "C = Phi_target^T diag(w) P Phi_source with P(x, preimage[x]) = 1 (for an involution pass T).");
+      "C = Phi_target^T diag(w) P Phi_source with P(x, preimage[x]) = 1 (for an involution pass "
+      "T).");
 }
 
 }  // namespace pcofm::python

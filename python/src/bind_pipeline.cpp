@@ -3,7 +3,6 @@
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -189,8 +188,8 @@ void BindPipeline(py::module_& m) {
             return ToNumpy(p);
           },
           "#P2 x 2 int32: the pairs the electors voted for (step 2.1).")
-      .def_property_readonly(
-          "invariant_set", [](const Result& r) { return ToNumpy(r.result.invariant_set.points); })
+      .def_property_readonly("invariant_set",
+                             [](const Result& r) { return ToNumpy(r.result.invariant_set.points); })
       .def_property_readonly("path", [](const Result& r) { return r.result.path; })
       .def_property_readonly("confidence", [](const Result& r) { return r.result.confidence; })
       .def_property_readonly("reliable", [](const Result& r) { return r.result.reliable; })
@@ -226,8 +225,7 @@ void BindPipeline(py::module_& m) {
         const Mesh mesh = ToMesh(V, F);
         return RunDetect(nullptr, &mesh, options, std::move(progress), input_path);
       },
-      py::arg("V"), py::arg("F"), py::arg("options"), py::arg("progress"),
-      py::arg("input_path"));
+      py::arg("V"), py::arg("F"), py::arg("options"), py::arg("progress"), py::arg("input_path"));
   m.def(
       "_detect_symmetry_prepared",
       [](const PreparedShape& shape, const std::string& options, py::object progress) {

@@ -55,9 +55,9 @@ Eigen::MatrixXd ToRealMatrix(py::handle obj, const std::string& name, Eigen::Ind
                              Eigen::Index cols, bool allow_empty) {
   py::array a = AsArray(obj, name);
   CheckReal(a, name);
-  const std::string want =
-      "(" + (rows < 0 ? std::string("n") : std::to_string(rows)) + ", " +
-      (cols < 0 ? std::string(rows < 0 ? "m" : "n") : std::to_string(cols)) + ")";
+  const std::string want = "(" + (rows < 0 ? std::string("n") : std::to_string(rows)) + ", " +
+                           (cols < 0 ? std::string(rows < 0 ? "m" : "n") : std::to_string(cols)) +
+                           ")";
   if (a.ndim() != 2)
     throw Error(name, "expected a 2-D array of shape " + want + ", got shape " + ShapeString(a));
   if ((rows >= 0 && a.shape(0) != rows) || (cols >= 0 && a.shape(1) != cols))
@@ -67,8 +67,9 @@ Eigen::MatrixXd ToRealMatrix(py::handle obj, const std::string& name, Eigen::Ind
   auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
   if (!d) throw Error(name, "cannot be converted to float64");
   const Eigen::Index r = a.shape(0), c = a.shape(1);
-  Eigen::MatrixXd M = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                                     Eigen::RowMajor>>(d.data(), r, c);
+  Eigen::MatrixXd M =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          d.data(), r, c);
   if (!M.allFinite()) {
     for (Eigen::Index i = 0; i < r; ++i)
       for (Eigen::Index j = 0; j < c; ++j)
@@ -87,8 +88,8 @@ Eigen::VectorXd ToRealVector(py::handle obj, const std::string& name, Eigen::Ind
     throw Error(name, "expected a 1-D array, got shape " + ShapeString(a));
   if (a.size() == 0) throw Error(name, "is empty");
   if (size >= 0 && a.size() != size)
-    throw Error(name, "expected " + std::to_string(size) + " values, got " +
-                          std::to_string(a.size()));
+    throw Error(name,
+                "expected " + std::to_string(size) + " values, got " + std::to_string(a.size()));
   auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
   if (!d) throw Error(name, "cannot be converted to float64");
   Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(d.data(), a.size());
@@ -106,8 +107,8 @@ std::vector<int> ToIndices(py::handle obj, const std::string& name, Eigen::Index
   if (a.size() == 0) return {};  // [] is float64 to numpy: no dtype to check
   CheckInteger(a, name);
   if (size >= 0 && a.size() != size)
-    throw Error(name, "expected " + std::to_string(size) + " indices, got " +
-                          std::to_string(a.size()));
+    throw Error(name,
+                "expected " + std::to_string(size) + " indices, got " + std::to_string(a.size()));
   const auto d = AsInt64(a);
   std::vector<int> out(static_cast<size_t>(a.size()));
   for (py::ssize_t i = 0; i < a.size(); ++i) {

@@ -10,18 +10,11 @@
 //  - options are the dotted names of pcofm/options.h, passed in as JSON text
 //    (nested or flat, as an options file), so names, parsing and error
 //    messages are the library's own.
-#include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
 
-#include <memory>
-#include <optional>
-#include <string>
-#include <utility>
-#include <vector>
+#include <exception>
 
 #include "bindings.h"
-#include "convert.h"
 #include "pcofm/error.h"
 
 namespace py = pybind11;
