@@ -1,6 +1,8 @@
 file(GLOB PCOFM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pcofm ${PCOFM_SOURCES})
 add_library(pcofm::pcofm ALIAS pcofm)
+# Users of the installed package get C++17 from the target (find_package(pcofm)).
+target_compile_features(pcofm PUBLIC cxx_std_17)
 target_include_directories(pcofm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

@@ -155,3 +155,36 @@ def test_load_errors_match_the_cli(tmp_path, cli):
     run = subprocess.run([cli, "detect", str(bad), "--quiet"], capture_output=True, text=True)
     assert run.stderr.strip() == "pcofm: " + str(e.value)
     assert e.value.subject == str(bad)
+
+
+TET_V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1.0]])
+TET_F = np.array([[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]])
+LINE_V = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0.0]])
+LINE_F = np.array([[0, 1, 2]])
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: pcofm.detect_symmetry(TET_V, TET_F), "k: must be smaller than the number of vertices"),
+    (lambda: pcofm.detect_symmetry(LINE_V, LINE_F), "mesh: no faces are left after clean-up"),
+    (lambda: pcofm.geodesic_distance(LINE_V, LINE_F, [0]), "V: mesh has zero area"),
+    (lambda: pcofm.HeatGeodesics(np.zeros((3, 3)), LINE_F), "V: mesh has no edge of positive length"),
+    (lambda: pcofm.geodesic_distance(np.vstack([TET_V, [[5, 5, 5]]]), TET_F, [4]),
+     "sources: vertex 4 belongs to no face"),
+    (lambda: pcofm.agd(TET_V, TET_F, num_sources=10), "num_sources: source count must be between"),
+    (lambda: pcofm.FunctionalMapProblem(0), "k: must be at least 1, got 0"),
+    (lambda: pcofm.functional_to_pointwise(np.eye(5), np.ones((4, 3))),
+     "source_basis: has 3 columns but C is 5 x 5"),
+    (lambda: pcofm.optimize_map(np.ones((3, 4)), np.ones((3, 5)), np.ones(3)),
+     "descriptors: B is 3 x 5 but A is 3 x 4"),
+    (lambda: pcofm.optimize_map(np.ones((3, 4)), np.ones((3, 4)), np.ones(2)),
+     "eigenvalues: expected 3 values, got 2"),
+    (lambda: pcofm.optimize_map(np.ones((3, 4)), np.ones((3, 4)), np.ones(3), start=np.ones((3, 3))),
+     "start: is not orthogonal"),
+    (lambda: pcofm.save_mesh("/nonexistent/x.off", TET_V, TET_F),
+     "/nonexistent/x.off: directory '/nonexistent' does not exist"),
+    (lambda: pcofm.detect_symmetry(TET_V, TET_F, options=[1]), "options: expected a dict, got list"),
+])
+def test_degenerate_inputs_raise(call, message):
+    with pytest.raises(pcofm.Error) as e:
+        call()
+    assert str(e.value).startswith(message)

@@ -8,5 +8,5 @@ find_package(pcofm 0.1 REQUIRED)
 message(STATUS "pcofm ${pcofm_VERSION} from ${pcofm_DIR}")
 
 add_executable(consumer main.cpp)
+# pcofm::pcofm brings the include paths (manifolds too), C++17 and the dependencies.
 target_link_libraries(consumer PRIVATE pcofm::pcofm)
-target_compile_features(consumer PRIVATE cxx_std_17)
