@@ -293,7 +293,7 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
         best_pairs = pairs;
       }
     }
-    if (found)
+    if (found) {
       for (int i = 0; i < n; ++i) {
         const int j = out.selected.image[i];
         if (j <= i) continue;
@@ -302,6 +302,42 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
         inv[j] = i;
         out.pairs.emplace_back(points[i], points[j]);
       }
+      // Extension: under deformation the full symmetry can exceed the bound while
+      // each of its partial symmetries stays below it (TOSCA cat3: swapping the
+      // front legs 0.032, the hind legs 0.032, both 0.045). Pairs of the other
+      // bounded, similar involutions, best first, join the selection while the
+      // combined map's D_iso stays within union_distortion_factor x the bound.
+      auto mean_distortion = [&](const std::vector<int>& image) {
+        double sum = 0;
+        for (int i = 0; i < n; ++i)
+          for (int j = i + 1; j < n; ++j)
+            sum += std::abs(geodesic(i, j) - geodesic(image[i], image[j]));
+        return sum / pairs_count;
+      };
+      std::vector<const Row*> order;
+      for (const auto& r : rows)
+        if (r.dmean <= options.max_mean_distortion) order.push_back(&r);
+      std::sort(order.begin(), order.end(), [](const Row* a, const Row* b) {
+        if (a->dmean != b->dmean) return a->dmean < b->dmean;
+        return a->image < b->image;
+      });
+      for (const Row* r : order) {
+        for (int i = 0; i < n; ++i) {
+          const int j = r->image[i];
+          if (j <= i || r->image[j] != i || claimed[i] || claimed[j]) continue;
+          if (!SimilarPair(dwks, i, j, options)) continue;
+          std::vector<int> trial = inv;
+          trial[i] = j;
+          trial[j] = i;
+          if (mean_distortion(trial) >
+              options.union_distortion_factor * options.max_mean_distortion)
+            continue;
+          claimed[i] = claimed[j] = true;
+          inv = trial;
+          out.pairs.emplace_back(points[i], points[j]);
+        }
+      }
+    }
   }
   // The paper: union of the ambiguous maps' pairs, best map first; conflicts
   // keep the first claim.

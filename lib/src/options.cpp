@@ -201,6 +201,9 @@ const std::vector<Field>& Fields() {
         M(pairs.selection)));
     f.push_back(DoubleField("pairs.max_mean_distortion", "largest: bound on the involution's D_iso",
                             M(pairs.max_mean_distortion)));
+    f.push_back(DoubleField("pairs.union_distortion_factor",
+                            "largest: other pairs join while D_iso <= factor x bound (0: off)",
+                            M(pairs.union_distortion_factor)));
     f.push_back(
         DoubleField("pairs.pair_wks_max",
                     "P1 pairs between the threshold and this must be mutual best WKS matches",

@@ -54,6 +54,11 @@ struct EstablishPairsOptions {
   // fraction of the maximum geodesic distance). Deformation distorts a true
   // symmetry by ~0.01-0.02; pairing a hand with a foot by ~0.1.
   double max_mean_distortion = 0.04;
+  // kLargestInvolution: pairs of other bounded involutions join the selected one
+  // while the combined map's D_iso stays below this factor x max_mean_distortion
+  // (0: no extension, the default). Experimental: 1.5 lifts TOSCA cat3 from 43.5%
+  // to 68.5% (cat4 unchanged); not yet measured on the whole benchmark.
+  double union_distortion_factor = 0.0;
   bool involutions_only = false;
   int max_points = 10;  // more points than this: involutions only (n! explodes)
   ThresholdOptions threshold;
