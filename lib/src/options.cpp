@@ -316,6 +316,25 @@ void ApplyJson(const json& j, const std::string& prefix, DetectOptions* o) {
   }
 }
 
+// Option names and values come from the user and are quoted in error messages:
+// control bytes become '?' (and a long problem is cut), so a message stays one line.
+std::string Printable(const std::string& text, size_t max_size) {
+  std::string out;
+  for (size_t i = 0; i < text.size() && i < max_size; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+  }
+  if (text.size() > max_size) out += "...";
+  return out;
+}
+
+Error PrintableError(const Error& e) {
+  return Error(Printable(e.subject(), std::string::npos), Printable(e.problem(), 240));
+}
+
+void ParseDetectOptionsText(const std::string& text, const std::string& name, bool yaml,
+                            DetectOptions* options);
+
 }  // namespace
 
 std::vector<OptionInfo> ListDetectOptions() {
@@ -325,7 +344,11 @@ std::vector<OptionInfo> ListDetectOptions() {
 }
 
 void SetDetectOption(DetectOptions* options, const std::string& name, const std::string& value) {
-  Find(name).set(*options, Trim(value));
+  try {
+    Find(name).set(*options, Trim(value));
+  } catch (const Error& e) {
+    throw PrintableError(e);
+  }
 }
 
 std::string GetDetectOption(const DetectOptions& options, const std::string& name) {
@@ -334,6 +357,17 @@ std::string GetDetectOption(const DetectOptions& options, const std::string& nam
 
 void ParseDetectOptions(const std::string& text, const std::string& name, bool yaml,
                         DetectOptions* options) {
+  try {
+    ParseDetectOptionsText(text, name, yaml, options);
+  } catch (const Error& e) {
+    throw PrintableError(e);
+  }
+}
+
+namespace {
+
+void ParseDetectOptionsText(const std::string& text, const std::string& name, bool yaml,
+                            DetectOptions* options) {
   if (!yaml) {
     json j;
     try {
@@ -375,6 +409,8 @@ void ParseDetectOptions(const std::string& text, const std::string& name, bool y
     SetDetectOption(options, prefix + key, value);
   }
 }
+
+}  // namespace
 
 void LoadDetectOptions(const std::string& path, DetectOptions* options) {
   const std::string text = ReadFileToString(path, 1 << 20);
