@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <stdexcept>
@@ -104,6 +105,38 @@ TEST(WriteFileAtomically, BadTargets) {
   WriteFileAtomically("relative.txt", [](std::ostream& os) { os << "here"; });
   std::filesystem::current_path(cwd);
   EXPECT_EQ(ReadFileToString(dir.File("relative.txt")), "here");
+}
+
+TEST(CheckOutputPath, SameErrorsAsWritingAndCreatesNothing) {
+  TempDir dir;
+  testing::WriteFile(dir.File("file"), "x");
+  for (const std::string& bad :
+       {dir.File("missing/out.txt"), dir.File("file/out.txt"), dir.path(), std::string()}) {
+    SCOPED_TRACE(bad);
+    std::string check, write;
+    try {
+      CheckOutputPath(bad);
+    } catch (const Error& e) {
+      check = e.what();
+    }
+    try {
+      WriteFileAtomically(bad, [](std::ostream& os) { os << "x"; });
+    } catch (const Error& e) {
+      write = e.what();
+    }
+    EXPECT_FALSE(check.empty());
+    EXPECT_EQ(check, write);
+  }
+  CheckOutputPath(dir.File("new.txt"));  // fine, and not created
+  CheckOutputPath(dir.File("file"));     // an existing file is replaced later
+  EXPECT_EQ(CountFiles(dir.path()), 1);
+  if (::geteuid() != 0) {  // root writes anywhere
+    std::filesystem::create_directory(dir.File("ro"));
+    std::filesystem::permissions(
+        dir.File("ro"), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    EXPECT_THROW(CheckOutputPath(dir.File("ro/out.txt")), Error);
+    std::filesystem::permissions(dir.File("ro"), std::filesystem::perms::owner_all);
+  }
 }
 
 TEST(ReadFileToString, Errors) {

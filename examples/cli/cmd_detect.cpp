@@ -47,7 +47,8 @@ options:
   --list-options     print every option with its default and exit
   --print-options    print the options that would be used, as JSON, and exit
   --format FMT       input format (off, obj, ply, stl) whatever the extension
-  --quiet            no progress on stderr
+  --quiet            no progress on stderr (what clean-up repaired is still
+                     printed, one line each: "pcofm: MESH: repaired: ...")
 
 exit status: 0 symmetry found; 3 no reliable symmetry found (confidence < 0.5;
 the outputs are still written, but do not trust the map); 1 bad input or option
@@ -107,6 +108,9 @@ int RunDetect(const std::vector<std::string>& args) {
   }
 
   const std::string path = pos[0];
+  // A bad output path fails now, not after the work.
+  for (const std::string* out : {&out_map, &out_ply, &out_pairs, &report})
+    if (!out->empty()) CheckOutputPath(*out);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -126,30 +130,52 @@ int RunDetect(const std::vector<std::string>& args) {
     options.progress = [&](const std::string& stage, double seconds) {
       std::fprintf(stderr, "pcofm: [%6.2f s] %-22s %7.3f s\n", elapsed(), stage.c_str(), seconds);
     };
-  SymmetryResult result = DetectSymmetry(mesh, options);
+  SymmetryResult result;
+  try {
+    result = DetectSymmetry(mesh, options);
+  } catch (const Error& e) {
+    // Name the file: "m.off: 3 non-manifold edges", "m.off: k: must be ...".
+    throw Error(path, e.subject() == "mesh" ? e.problem() : e.what());
+  }
   result.timings.insert(result.timings.begin(), {"load", t_load});
+  // What clean-up changed is printed even with --quiet: it is about the input.
+  for (const std::string& r : result.repairs)
+    std::fprintf(stderr, "pcofm: %s: repaired: %s\n", path.c_str(), r.c_str());
 
   const bool ok = result.reliable;
   ReportInput input{path, mesh.num_vertices(), mesh.num_faces()};
-  {
-    if (!out_map.empty()) SaveVertexMap(out_map, result.vertex_map);
-    if (!out_ply.empty())
+  // Each file is written atomically; if one fails, those already written are
+  // removed, so a failed run leaves no output behind.
+  std::vector<std::string> written;
+  try {
+    if (!out_map.empty()) {
+      SaveVertexMap(out_map, result.vertex_map);
+      written.push_back(out_map);
+    }
+    if (!out_ply.empty()) {
       SaveMesh(out_ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
-    if (!out_pairs.empty())
+      written.push_back(out_ply);
+    }
+    if (!out_pairs.empty()) {
       WriteFileAtomically(out_pairs, [&](std::ostream& os) {
         os << "# pcofm symmetric pairs: set source target (0-based vertex indices)\n";
         for (const auto& [a, b] : result.pairs.pairs) os << "P1 " << a << ' ' << b << '\n';
         for (int v : result.pairs.stationary) os << "P1 " << v << ' ' << v << '\n';
         for (const auto& q : result.voted_pairs) os << "P2 " << q.source << ' ' << q.target << '\n';
       });
+      written.push_back(out_pairs);
+    }
+    // The total includes loading and writing.
+    for (auto& s : result.timings)
+      if (s.name == "total") s.seconds = elapsed();
+    if (!report.empty())
+      WriteFileAtomically(report, [&](std::ostream& os) {
+        os << SymmetryReportJson(result, options, input) << '\n';
+      });
+  } catch (...) {
+    for (const std::string& w : written) std::remove(w.c_str());
+    throw;
   }
-  // The total includes loading and writing.
-  for (auto& s : result.timings)
-    if (s.name == "total") s.seconds = elapsed();
-  if (!report.empty())
-    WriteFileAtomically(report, [&](std::ostream& os) {
-      os << SymmetryReportJson(result, options, input) << '\n';
-    });
   if (!quiet)
     std::fprintf(
         stderr, "pcofm: %s: path %s, |V| %zu, |P1| %zu, |P2| %zu, confidence %.2f, %.2f s total\n",

@@ -70,8 +70,10 @@ class FdBuf : public std::streambuf {
 
 }  // namespace
 
-void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
-                         bool /*binary*/) {
+namespace {
+
+// The checks CheckOutputPath makes; true if `path` exists (stat in *target).
+bool CheckTarget(const std::string& path, struct stat* target) {
   if (path.empty()) throw Error("output", "empty file name");
   const std::string dir = DirectoryOf(path);
   struct stat st {};
@@ -81,9 +83,28 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
     throw Error(path, "cannot access directory '" + dir + "': " + ErrnoText(e));
   }
   if (!S_ISDIR(st.st_mode)) throw Error(path, "'" + dir + "' is not a directory");
+  const bool exists = ::stat(path.c_str(), target) == 0;
+  if (exists && S_ISDIR(target->st_mode)) throw Error(path, "is a directory");
+  return exists;
+}
+
+}  // namespace
+
+void CheckOutputPath(const std::string& path) {
   struct stat target {};
-  const bool exists = ::stat(path.c_str(), &target) == 0;
-  if (exists && S_ISDIR(target.st_mode)) throw Error(path, "is a directory");
+  CheckTarget(path, &target);
+  const std::string dir = DirectoryOf(path);
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    const int e = errno;
+    throw Error(path, "cannot create a file in '" + dir + "': " + ErrnoText(e));
+  }
+}
+
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
+                         bool /*binary*/) {
+  struct stat target {};
+  const bool exists = CheckTarget(path, &target);
+  const std::string dir = DirectoryOf(path);
 
   static std::atomic<unsigned> counter{0};
   const std::string tmp =

@@ -237,7 +237,10 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
   ctx.scale = 1.0 / std::sqrt(area);
   ctx.V = (ctx.cleaned.mesh.V.rowwise() - centroid) * ctx.scale;
   const int n = static_cast<int>(ctx.V.rows());
-  if (o.basis.k + 1 >= n) throw Error("k", "must be smaller than the number of vertices");
+  if (o.basis.k + 1 >= n)
+    throw Error("mesh", "too small: " + std::to_string(n) + " vertices, basis.k " +
+                            std::to_string(o.basis.k) + " needs at least " +
+                            std::to_string(o.basis.k + 2));
   clock.End("prepare");
 
   // --- basis + HKS/WKS on this thread; AGD, the heat solver and SDF beside it.

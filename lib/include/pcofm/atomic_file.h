@@ -21,6 +21,12 @@ namespace pcofm {
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
                          bool binary = false);
 
+// The checks WriteFileAtomically makes before it writes, and write permission
+// on the directory, without creating anything: lets a program fail on a bad
+// output path before it does the work.
+// \throw pcofm::Error(path, problem) with the message WriteFileAtomically would give.
+void CheckOutputPath(const std::string& path);
+
 // Reads a whole file into memory; "-" reads standard input to its end (pipes
 // and FIFOs are read as they come, up to max_bytes).
 // \throw pcofm::Error(path, problem) if the path is missing, a directory, a

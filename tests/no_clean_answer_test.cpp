@@ -1,0 +1,140 @@
+// Shapes without a clean answer (issue 6): a sphere (a continuum of mirrors), a
+// vase (a surface of revolution: every plane through the axis), a random blob
+// (no mirror at all) and a table (two mirrors, x and y). `pcofm detect` must
+// return in bounded time. For the sphere, the vase and the blob it must say not
+// to trust the map: exit status 3, a confidence below 0.5 in the report. The
+// table is different: detect answers with confidence 1, but the map it finds
+// is the half-turn (x, y) -> (-x, -y), the composition of the two mirrors: an
+// isometric involution, which is all the confidence measures, but not a
+// reflection. The test pins that down (which isometry, and the fraction of
+// faces whose orientation the map reverses: ~1 for a reflection, ~0 for a
+// rotation), so a fix shows up here; see docs/reliability.md. The mirror-built animal and humanoid,
+// slightly bent, must still be found (exit 0). docs/reliability.md lists the
+// confidences measured.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pcofm/mesh_io.h"
+#include "support/mesh_fixtures.h"
+#include "support/testing.h"
+
+namespace pcofm {
+namespace {
+
+struct Shape {
+  std::string kind;
+  std::string extra;    // make-shape arguments
+  int expected_status;  // -1: 0 or 3, but a map found must be a true symmetry
+};
+
+std::vector<int> ReadMap(const std::string& path) {
+  std::vector<int> map;
+  std::istringstream in(testing::ReadFile(path));
+  for (int v; in >> v;) map.push_back(v);
+  return map;
+}
+
+// Fraction of the faces mapped onto faces whose orientation the map reverses.
+double OrientationReversal(const Mesh& m, const std::vector<int>& map) {
+  std::set<std::array<int, 3>> faces;
+  auto canonical = [](int a, int b, int c) {  // the rotation starting at the smallest
+    if (b < a && b < c) return std::array<int, 3>{b, c, a};
+    if (c < a && c < b) return std::array<int, 3>{c, a, b};
+    return std::array<int, 3>{a, b, c};
+  };
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    faces.insert(canonical(m.F(f, 0), m.F(f, 1), m.F(f, 2)));
+  int kept = 0, reversed = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const int a = map[m.F(f, 0)], b = map[m.F(f, 1)], c = map[m.F(f, 2)];
+    kept += faces.count(canonical(a, b, c)) > 0;
+    reversed += faces.count(canonical(c, b, a)) > 0;
+  }
+  return kept + reversed > 0 ? static_cast<double>(reversed) / (kept + reversed) : 0;
+}
+
+// Fraction of vertices whose image lies within 2% of the bounding-box diagonal
+// of their image under `truth`.
+double Agreement(const Mesh& m, const std::vector<int>& map, const std::vector<int>& truth) {
+  const double tol = 0.02 * (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  if (map.size() != truth.size() || static_cast<int>(map.size()) != m.num_vertices()) return 0;
+  int good = 0;
+  for (size_t v = 0; v < map.size(); ++v)
+    good += (m.V.row(map[v]) - m.V.row(truth[v])).norm() < tol;
+  return static_cast<double>(good) / static_cast<double>(map.size());
+}
+
+void PrintTo(const Shape& s, std::ostream* os) { *os << s.kind; }
+
+class NoCleanAnswer : public ::testing::TestWithParam<Shape> {};
+
+TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
+  const Shape& s = GetParam();
+  testing::TempDir dir;
+  const std::string mesh = dir.File(s.kind + ".off"), report = dir.File("r.json");
+  const std::string truth_x = dir.File("x.map"), truth_y = dir.File("y.map"),
+                    found = dir.File("found.map");
+  const std::string cli = PCOFM_CLI;
+  std::string err;
+  ASSERT_EQ(testing::RunCommand(cli + " make-shape " + s.kind + " --quiet --vertices 1500 --out " +
+                                    mesh + (s.kind == "blob" ? "" : " --out-map " + truth_x) +
+                                    (s.kind == "table" ? " --out-map-y " + truth_y : "") + s.extra,
+                                nullptr, &err),
+            0)
+      << err;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = testing::RunCommand(
+      cli + " detect " + mesh + " --quiet --report " + report + " --out-map " + found, nullptr,
+      &err);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(status == 0 || status == 3) << status << ": " << err;
+  const nlohmann::json r = nlohmann::json::parse(testing::ReadFile(report));
+  const double confidence = r.at("confidence").get<double>();
+  std::printf("%-9s exit %d confidence %.3f path %s involution %.3f distortion %.4f %.1f s\n",
+              s.kind.c_str(), status, confidence, r.value("path", "?").c_str(),
+              r.value("involution_rate", -1.0), r.value("distortion", -1.0), seconds);
+  EXPECT_EQ(status == 0, confidence >= 0.5);
+  EXPECT_LT(seconds, 120);  // bounded: a few seconds on 2 cores
+  const Mesh m = LoadMesh(mesh);
+  const std::vector<int> map = ReadMap(found);
+  const double reversal = OrientationReversal(m, map);
+  std::printf("%-9s faces whose orientation the map reverses: %.3f\n", s.kind.c_str(), reversal);
+  if (s.expected_status >= 0) {
+    EXPECT_EQ(status, s.expected_status) << "confidence " << confidence;
+    if (status == 0) {
+      EXPECT_GT(reversal, 0.9);  // a reflection
+    }
+    return;
+  }
+  // The table: the map is one of its isometries, x, y or both (the half-turn).
+  const std::vector<int> x = ReadMap(truth_x), y = ReadMap(truth_y);
+  std::vector<int> xy(x.size());
+  for (size_t v = 0; v < x.size(); ++v) xy[v] = x[y[v]];
+  const double ax = Agreement(m, map, x), ay = Agreement(m, map, y), axy = Agreement(m, map, xy);
+  std::printf("%-9s agreement with the x mirror %.3f, the y mirror %.3f, the half-turn %.3f\n",
+              s.kind.c_str(), ax, ay, axy);
+  EXPECT_GT(std::max({ax, ay, axy}), 0.9);
+  // Known problem: the half-turn, found with full confidence.
+  EXPECT_GT(axy, 0.9) << "fixed? then expect a mirror here and update docs/reliability.md";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, NoCleanAnswer,
+    ::testing::Values(Shape{"sphere", "", 3}, Shape{"vase", "", 3}, Shape{"blob", " --seed 3", 3},
+                      Shape{"table", "", -1},
+                      Shape{"animal", " --bend front_left_leg:25 --bend tail:40", 0},
+                      Shape{"humanoid", " --bend left_arm:30", 0}),
+    [](const ::testing::TestParamInfo<Shape>& info) { return info.param.kind; });
+
+}  // namespace
+}  // namespace pcofm
