@@ -97,3 +97,45 @@ TEST(DetectOptions, ToJsonParsesBackToTheSameOptions) {
 
 }  // namespace
 }  // namespace pcofm
+
+namespace pcofm {
+namespace {
+
+// Found by options_fuzzer: a number too large for a double made nlohmann throw
+// out_of_range (not parse_error), which escaped as an internal error.
+TEST(DetectOptions, HugeJsonNumberIsAnError) {
+  DetectOptions o;
+  try {
+    ParseDetectOptions(R"({"lambda": 1e99999})", "o.json", false, &o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "o.json");
+    EXPECT_EQ(e.problem().rfind("invalid JSON", 0), 0u) << e.problem();
+  }
+}
+
+// Found by options_fuzzer: control bytes in an option's name or value ended up
+// in the one-line error message.
+TEST(DetectOptions, ErrorsAreOneLineWhateverTheBytes) {
+  DetectOptions o;
+  for (const std::string& text :
+       {std::string("bas\ris:\n  k: 1\n"), std::string("basis:\n  k: 1\r2\n"),
+        std::string("a\0b: 1\n", 7)}) {
+    try {
+      ParseDetectOptions(text, "o.yaml", true, &o);
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find_first_of(std::string("\r\n\0", 3)), std::string::npos)
+          << e.what();
+    }
+  }
+  try {
+    ParseDetectOptions("{\"voting.\\nx\": 1}", "o.json", false, &o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pcofm

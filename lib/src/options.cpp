@@ -372,7 +372,7 @@ void ParseDetectOptionsText(const std::string& text, const std::string& name, bo
     json j;
     try {
       j = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
       throw Error(name, std::string("invalid JSON: ") + e.what());
     }
     ApplyJson(j, "", options);
