@@ -190,6 +190,8 @@ def main():
     ap.add_argument("--scape-kim")
     ap.add_argument("--out", default="docs/RESULTS.md")
     ap.add_argument("--img", default="docs/img")
+    ap.add_argument("--data-dir", default=os.environ.get("PCOFM_DATA_DIR", "../shared/data"),
+                    help="benchmark data, for the pictures of the failures")
     a = ap.parse_args()
     tu, tk, sk = load(a.tosca_u), load(a.tosca_kim), load(a.scape_kim)
     docs = os.path.dirname(os.path.abspath(a.out))
@@ -274,6 +276,12 @@ def main():
             w(f"![{label}]({os.path.relpath(p, docs)})\n")
 
     w("## Where it fails\n")
+    fail_png = os.path.join(a.img, "failures_tosca_u.png")
+    if os.path.isdir(a.data_dir):
+        subprocess.run([sys.executable, os.path.join(HERE, "plot_failures.py"), tu["dir"],
+                        "--data-dir", a.data_dir, "--out", fail_png], check=True,
+                       stdout=subprocess.DEVNULL)
+        w(f"![the four lowest TOSCA U shapes]({os.path.relpath(fail_png, docs)})\n")
     for label, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
         if not res:
             continue
@@ -290,7 +298,7 @@ def main():
     w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods ours --jobs 2 "
       "--out R/scape-kim 2> R/scape-kim.log")
     w("/usr/bin/python3 scripts/make_results.py --tosca-u R/tosca-u --tosca-kim R/tosca-kim "
-      "--scape-kim R/scape-kim")
+      "--scape-kim R/scape-kim --data-dir DATA")
     w("```")
     w("`--data-dir` (or `$PCOFM_DATA_DIR`) points at the benchmark data, which pcofm does not "
       "distribute. Per-shape results (every point's error, every stage's seconds) are in "

@@ -124,8 +124,10 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
   std::printf("%-9s agreement with the x mirror %.3f, the y mirror %.3f, the half-turn %.3f\n",
               s.kind.c_str(), ax, ay, axy);
   EXPECT_GT(std::max({ax, ay, axy}), 0.9);
-  // Known problem: the half-turn, found with full confidence.
+  // Known problem: the map is the half-turn, not a mirror. The orientation check of
+  // the confidence catches it: a rotation preserves orientation, so exit 3.
   EXPECT_GT(axy, 0.9) << "fixed? then expect a mirror here and update docs/reliability.md";
+  EXPECT_EQ(status, 3) << "confidence " << confidence << ", orientation reversal " << reversal;
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -3,6 +3,8 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <tuple>
+#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -180,6 +182,30 @@ double InvolutionRate(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const 
   for (size_t v = 0; v < T.size(); ++v)
     if ((V.row(T[T[v]]) - V.row(static_cast<Eigen::Index>(v))).norm() < tolerance) ++good;
   return T.empty() ? 0.0 : static_cast<double>(good) / static_cast<double>(T.size());
+}
+
+// Of the faces (a, b, c) with (T a, T b, T c) a face of the mesh, the fraction
+// mapped with the opposite orientation; 1 when fewer than 10 faces map onto faces
+// (a map too noisy to tell).
+double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) {
+  std::unordered_map<long long, int> faces;  // (a, b, c) rotated to start at the smallest
+  const long long n = static_cast<long long>(T.size());
+  auto key = [n](int a, int b, int c) {
+    if (b < a && b < c) std::tie(a, b, c) = std::make_tuple(b, c, a);
+    else if (c < a && c < b) std::tie(a, b, c) = std::make_tuple(c, a, b);
+    return (static_cast<long long>(a) * n + b) * n + c;
+  };
+  faces.reserve(static_cast<size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) faces.emplace(key(F(f, 0), F(f, 1), F(f, 2)), 1);
+  long long kept = 0, reversed = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int a = T[F(f, 0)], b = T[F(f, 1)], c = T[F(f, 2)];
+    if (a == b || b == c || a == c) continue;
+    kept += faces.count(key(a, b, c));
+    reversed += faces.count(key(c, b, a));
+  }
+  if (kept + reversed < 10) return 1.0;
+  return static_cast<double>(reversed) / static_cast<double>(kept + reversed);
 }
 
 // The fallback start: the sign pattern s of the first m non-constant
@@ -517,7 +543,13 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   result.involution_rate = InvolutionRate(ctx.V, ctx.F, T, eps);
   const double distortion_eps = result.distortion * D / eps;
   const double dist_conf = std::clamp(1.0 - (distortion_eps - 0.5) / 1.0, 0.0, 1.0);
-  result.confidence = dist_conf * result.involution_rate;
+  // A reflection reverses orientation: of the faces T maps onto faces, it maps
+  // (a, b, c) onto (c, b, a). A half-turn (a table's other symmetry) or a
+  // near-identity map preserves it; both are isometric involutions, so the two
+  // measures above cannot see them.
+  result.orientation_reversal = OrientationReversal(ctx.F, T);
+  const double orient_conf = std::clamp((result.orientation_reversal - 0.5) / 0.4, 0.0, 1.0);
+  result.confidence = dist_conf * result.involution_rate * orient_conf;
   result.reliable = result.confidence >= 0.5;
   result.regions = reliable;
   clock.End("verify");

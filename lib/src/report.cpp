@@ -48,6 +48,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["orthogonality_error"] = r.orthogonality_error;
   j["confidence"] = r.confidence;
   j["involution_rate"] = r.involution_rate;
+  j["orientation_reversal"] = r.orientation_reversal;
   j["distortion"] = r.distortion;
   j["reliable"] = r.reliable;
   j["path"] = r.path;

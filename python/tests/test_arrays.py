@@ -164,7 +164,7 @@ LINE_F = np.array([[0, 1, 2]])
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: pcofm.detect_symmetry(TET_V, TET_F), "k: must be smaller than the number of vertices"),
+    (lambda: pcofm.detect_symmetry(TET_V, TET_F), "mesh: too small: 4 vertices"),
     (lambda: pcofm.detect_symmetry(LINE_V, LINE_F), "mesh: no faces are left after clean-up"),
     (lambda: pcofm.geodesic_distance(LINE_V, LINE_F, [0]), "V: mesh has zero area"),
     (lambda: pcofm.HeatGeodesics(np.zeros((3, 3)), LINE_F), "V: mesh has no edge of positive length"),

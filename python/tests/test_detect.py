@@ -27,7 +27,10 @@ def test_finds_the_known_symmetry(animal, detected):
     assert fraction_close(V, F, T, truth, tol=0.05) > 0.9
     C = result.functional_map
     assert C.shape == (60, 60)
-    assert pcofm.orthogonality_error(C) < 0.5
+    # C2 went through ZoomOut (pointwise maps pushed to functions): not exactly
+    # orthogonal. C1 comes from the solver on the orthogonal group: it is.
+    assert np.isfinite(C).all()
+    assert pcofm.orthogonality_error(result.C1) < 1e-8
     assert result.pairs.ndim == 2 and result.pairs.shape[1] == 2 and len(result.pairs) >= 1
     # Each pair of P1 is (close to) a pair of the true map.
     for a, b in result.pairs:

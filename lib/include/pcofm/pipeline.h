@@ -131,7 +131,11 @@ struct SymmetryResult {
   // eps = sqrt(area / (20 pi)), the benchmark's threshold (0.126 at unit area).
   double involution_rate = 0;  // fraction of v with |T(T(v)) - v| < eps (Euclidean)
   double distortion = 0;       // mean |d(s, t) - d(T s, T t)| / D over AGD sources
-  // involution_rate x clamp(1.5 - distortion x D / eps, 0, 1), in [0, 1];
+  // Of the faces T maps onto faces, the fraction it maps with reversed
+  // orientation: ~1 for a reflection, ~0 for a rotation or the identity.
+  double orientation_reversal = 0;
+  // involution_rate x clamp(1.5 - distortion x D / eps, 0, 1)
+  //   x clamp((orientation_reversal - 0.5) / 0.4, 0, 1), in [0, 1];
   // below 0.5: do not trust the map.
   double confidence = 0;
   bool reliable = false;
