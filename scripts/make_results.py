@@ -288,6 +288,8 @@ def main():
         f = failures(res, "ours")
         w(f"- {label}: " + ("none below 75%." if not f else "; ".join(f) + "."))
     w("")
+    w("The causes, and an option that addresses the main one, are discussed in "
+      "[docs/pipeline.md](pipeline.md#where-it-fails-and-why).\n")
     w("## Reproducing\n")
     w("```")
     w("B=build/bin/pcofm")
