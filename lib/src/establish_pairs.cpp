@@ -315,8 +315,9 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
         return sum / pairs_count;
       };
       std::vector<const Row*> order;
-      for (const auto& r : rows)
-        if (r.dmean <= options.max_mean_distortion) order.push_back(&r);
+      if (options.union_distortion_factor > 0)
+        for (const auto& r : rows)
+          if (r.dmean <= options.max_mean_distortion) order.push_back(&r);
       std::sort(order.begin(), order.end(), [](const Row* a, const Row* b) {
         if (a->dmean != b->dmean) return a->dmean < b->dmean;
         return a->image < b->image;
