@@ -3,14 +3,14 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <tuple>
-#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <numeric>
 #include <thread>
+#include <tuple>
+#include <unordered_map>
 
 #include "pcofm/convert_map.h"
 #include "pcofm/error.h"
@@ -191,8 +191,10 @@ double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) 
   std::unordered_map<long long, int> faces;  // (a, b, c) rotated to start at the smallest
   const long long n = static_cast<long long>(T.size());
   auto key = [n](int a, int b, int c) {
-    if (b < a && b < c) std::tie(a, b, c) = std::make_tuple(b, c, a);
-    else if (c < a && c < b) std::tie(a, b, c) = std::make_tuple(c, a, b);
+    if (b < a && b < c)
+      std::tie(a, b, c) = std::make_tuple(b, c, a);
+    else if (c < a && c < b)
+      std::tie(a, b, c) = std::make_tuple(c, a, b);
     return (static_cast<long long>(a) * n + b) * n + c;
   };
   faces.reserve(static_cast<size_t>(F.rows()));

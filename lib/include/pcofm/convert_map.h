@@ -40,8 +40,8 @@ struct ConvertMapOptions {
 
 // C: k x k (k <= basis.k()); F: the mesh faces (#F x 3, for the descent);
 // regions: the reliable disk pairs. Returns #V indices.
-std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis, const Eigen::MatrixXi& F,
-                            const std::vector<RegionPair>& regions,
+std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
+                            const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
                             const ConvertMapOptions& options = {});
 
 struct SampledZoomOutOptions {
