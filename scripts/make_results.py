@@ -206,9 +206,11 @@ def main():
       "reference.\n")
     w("Methods: **ours** is pcofm's default pipeline (docs/pipeline.md); **paper** is "
       "Algorithm 1 as published, run by pcofm (`pairs.selection=union`, no ZoomOut, no "
-      "per-pair WKS check, no part-restricted conversion, everything else shared); "
+      "per-pair WKS check, no part-restricted conversion, solver run to convergence, "
+      "everything else shared); "
       "**ls** / **ir** are the paper's section 5.1 baselines (least squares of Eq. 3 + 4, "
-      "and LS followed by 20 functional-map ICP iterations) with the paper's constraints and "
+      "and LS followed by 20 functional-map ICP iterations on 2,000 sampled vertices) with the "
+      "paper's constraints and "
       "conversion; `-novote` skips the electors' vote. All methods of a run share each "
       "shape's eigenbasis and descriptors. (The paper's Table 1 uses lambda = 1; pcofm's "
       "runs use lambda = 0.1 everywhere.)\n")
