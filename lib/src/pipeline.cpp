@@ -188,14 +188,17 @@ double InvolutionRate(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const 
 // mapped with the opposite orientation; 1 when fewer than 10 faces map onto faces
 // (a map too noisy to tell).
 double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) {
-  std::unordered_map<long long, int> faces;  // (a, b, c) rotated to start at the smallest
-  const long long n = static_cast<long long>(T.size());
-  auto key = [n](int a, int b, int c) {
+  // (a, b, c) rotated to start at the smallest, packed 21 bits per index (exact up
+  // to 2^21 vertices; beyond, unsigned arithmetic wraps and distinct faces may
+  // rarely share a key, which only blurs the fraction).
+  std::unordered_map<unsigned long long, int> faces;
+  auto key = [](int a, int b, int c) {
     if (b < a && b < c)
       std::tie(a, b, c) = std::make_tuple(b, c, a);
     else if (c < a && c < b)
       std::tie(a, b, c) = std::make_tuple(c, a, b);
-    return (static_cast<long long>(a) * n + b) * n + c;
+    const auto u = [](int x) { return static_cast<unsigned long long>(x); };
+    return (u(a) << 42) ^ (u(b) << 21) ^ u(c);
   };
   faces.reserve(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f) faces.emplace(key(F(f, 0), F(f, 1), F(f, 2)), 1);
