@@ -10,13 +10,15 @@
 
 #include <Eigen/Core>
 
+#include "edge_graph.h"
+
 namespace pcofm::internal {
 
 class BallSearch {
  public:
   BallSearch(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 
-  int num_vertices() const { return static_cast<int>(offsets_.size()) - 1; }
+  int num_vertices() const { return graph_.num_vertices(); }
 
   // Vertices with path distance < radius from any of `sources`, with their
   // distances, in order of increasing distance. Reuses internal scratch space,
@@ -28,9 +30,7 @@ class BallSearch {
   }
 
  private:
-  std::vector<int> offsets_;
-  std::vector<int> neighbors_;
-  std::vector<double> lengths_;
+  EdgeGraph graph_;
   mutable std::vector<double> dist_;
   mutable std::vector<std::pair<int, double>> ball_;
 };
