@@ -47,6 +47,13 @@ target_compile_options(pcofm_warnings INTERFACE -Wall -Wextra)
 if(PCOFM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen turns off its "malloc is already 16-byte aligned" fast path under
+  # __SANITIZE_ADDRESS__ and then frees with handmade_aligned_free, which reads the
+  # word before the block. Matrices allocated inside the (uninstrumented) Debian
+  # libceres with plain malloc and freed in our code would then be reported as a
+  # heap-buffer-overflow. glibc x86-64 malloc is 16-byte aligned and we do not raise
+  # EIGEN_MAX_ALIGN_BYTES, so keep the same allocation ABI as libceres.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # Before any subdirectory, so that examples/ and python/ can register tests too.

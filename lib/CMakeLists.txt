@@ -19,5 +19,15 @@ get_target_property(_pcofm_type pcofm TYPE)
 if(_pcofm_type STREQUAL "STATIC_LIBRARY")
   target_link_libraries(pcofm INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:pcofm::cholmod>>)
 endif()
+if(PCOFM_SANITIZE)
+  # A static pcofm built with the sanitizers needs their runtimes wherever it is linked,
+  # also in projects that use the installed package.
+  target_link_options(pcofm INTERFACE -fsanitize=address,undefined)
+  # CGAL 5.5's Eigen_sparse_matrix default constructor leaves m_is_symmetric
+  # uninitialised and its swap() (called by Heat_method_3) copies it: UBSan's bool check
+  # fires inside CGAL's header. Off for the one file that instantiates it; every other
+  # check stays on there.
+  set_source_files_properties(src/geodesics.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+endif()
 # CGAL is header-only here; keep its assertions out of Release builds.
 target_compile_definitions(pcofm PRIVATE $<$<CONFIG:Release>:CGAL_NDEBUG>)
