@@ -36,6 +36,7 @@ using json = nlohmann::json;
 const char kUsage[] = R"(usage: pcofm bench --dataset tosca|scape --gt u|kim [--data-dir DIR]
                    [--methods LIST] [--jobs N] [--out DIR] [--shard I/N]
                    [--only NAMES] [--classes NAMES] [--resume]
+                   [--gt-numbering auto|input|component]
                    [--options FILE] [--set NAME=VALUE]... [--quiet]
        pcofm bench --merge DIR... --out DIR
 
@@ -64,6 +65,12 @@ d(T(u), u'); a shape's correspondence rate is the fraction of points with error
   --shard I/N       only shapes i with i % N == I (0-based), for job arrays
   --only NAMES      comma-separated shape names; --classes: class names
   --resume          skip shapes whose result file exists in DIR/shapes
+  --gt-numbering M  which vertex numbering the pairs files use: input (the
+                    mesh file's), component (the largest connected component's
+                    vertices, in file order, as in meshes cleaned of extra
+                    pieces) or auto (default): component when the input reading
+                    puts a ground-truth point on a vertex no face uses (TOSCA
+                    Kim gorilla) and the file fits the component; else input
   --merge DIR...    join the shapes/ of several result directories into --out
 
 Writes DIR/shapes/<name>.json per shape as it finishes, then DIR/results.json,
@@ -131,7 +138,7 @@ std::string FormatTime(double s) {
 
 // One shape: prepare once, run every method, evaluate every map.
 json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
-              const DetectOptions& base) {
+              const DetectOptions& base, const std::string& numbering) {
   using Clock = std::chrono::steady_clock;
   json j;
   j["name"] = shape.name;
@@ -150,21 +157,52 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
   for (const auto& s : prepared.timings) prep[s.name] = s.seconds;
   j["prepare_stages"] = prep;
 
-  // Errors are measured on the cleaned mesh (largest component), eps from the
-  // whole input area. A ground-truth point outside it counts as a miss.
+  // Errors are measured on the cleaned mesh (largest component). In the input
+  // numbering eps comes from the whole input area and a ground-truth point outside
+  // the component counts as a miss. In the component numbering (the ground truth
+  // was made on the mesh without its extra pieces: Kim et al.'s gorilla, whose
+  // points read in the input numbering include 4 vertices no face uses and 22 teeth
+  // vertices of 36) index i is the component's i-th vertex in file order, and eps
+  // comes from the component's area.
   const auto& c = prepared.cleaned;
+  std::vector<char> has_face(static_cast<size_t>(mesh.num_vertices()), 0);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) has_face[static_cast<size_t>(mesh.F(f, k))] = 1;
+  bool any_faceless = false;
+  int max_index = -1;
+  for (const auto& [u, v] : pairs) {
+    if (u < 0 || v < 0 || u >= mesh.num_vertices() || v >= mesh.num_vertices())
+      throw Error(shape.pairs_path, "vertex index out of range for " + shape.mesh_path);
+    any_faceless =
+        any_faceless || !has_face[static_cast<size_t>(u)] || !has_face[static_cast<size_t>(v)];
+    max_index = std::max({max_index, u, v});
+  }
+  // Kept input vertices, in file order (split copies of non-manifold vertices,
+  // appended by CleanMesh after them, are not part of that numbering).
+  std::vector<int> component_vertices;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (c.old_to_new[static_cast<size_t>(v)] >= 0) component_vertices.push_back(v);
+  const bool fits = max_index < static_cast<int>(component_vertices.size());
+  const bool component = numbering == "component" || (numbering == "auto" && any_faceless && fits);
+  if (component && !fits)
+    throw Error(shape.pairs_path,
+                "vertex index out of range for the largest component of " + shape.mesh_path);
+  j["gt_numbering"] = component ? "component" : "input";
   std::vector<std::pair<int, int>> gt;
   std::vector<int> gt_index;
   for (size_t i = 0; i < pairs.size(); ++i) {
-    const int u = pairs[i].first, v = pairs[i].second;
-    if (u < 0 || v < 0 || u >= mesh.num_vertices() || v >= mesh.num_vertices())
-      throw Error(shape.pairs_path, "vertex index out of range for " + shape.mesh_path);
+    int u = pairs[i].first, v = pairs[i].second;
+    if (component)
+      u = component_vertices[static_cast<size_t>(u)],
+      v = component_vertices[static_cast<size_t>(v)];
     if (c.old_to_new[u] < 0 || c.old_to_new[v] < 0) continue;
     gt.emplace_back(c.old_to_new[u], c.old_to_new[v]);
     gt_index.push_back(static_cast<int>(i));
   }
   t1 = Clock::now();
-  const MapEvaluator evaluator(c.mesh.V, c.mesh.F, gt, {}, SurfaceArea(mesh.V, mesh.F));
+  const MapEvaluator evaluator(
+      c.mesh.V, c.mesh.F, gt, {},
+      component ? SurfaceArea(c.mesh.V, c.mesh.F) : SurfaceArea(mesh.V, mesh.F));
   j["evaluation_setup_seconds"] = std::chrono::duration<double>(Clock::now() - t1).count();
   j["eps"] = evaluator.eps();
   j["num_pairs"] = pairs.size();
@@ -345,6 +383,9 @@ int RunBench(const std::vector<std::string>& args) {
   const auto only = SplitList(p.Value("--only", ""));
   const auto classes = SplitList(p.Value("--classes", ""));
   const std::string options_file = p.Value("--options", "");
+  const std::string numbering = p.Value("--gt-numbering", "auto");
+  if (numbering != "auto" && numbering != "input" && numbering != "component")
+    throw Error("--gt-numbering", "expected auto, input or component, got '" + numbering + "'");
   const auto sets = p.Values("--set");
   std::vector<std::string> extra_merge = p.Positional(0, 1000, "");
   p.Finish();
@@ -468,7 +509,7 @@ int RunBench(const std::vector<std::string>& args) {
       }
       if (!cached) {
         try {
-          j = RunShape(s, methods, base);
+          j = RunShape(s, methods, base, numbering);
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(mu);
           failures.push_back(s.name + ": " + e.what());

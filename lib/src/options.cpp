@@ -286,6 +286,20 @@ const std::vector<Field>& Fields() {
     f.push_back(IntField("zoomout_samples", "vertices ZoomOut works on", M(zoomout_samples)));
     f.push_back(BoolField("restrict_to_parts", "ConvertMap searches parts in their partner part",
                           M(restrict_to_parts)));
+    f.push_back(BoolField("separate_parts.enabled",
+                          "map dropped pieces (eyes, teeth, isolated vertices) by the local mirror",
+                          M(separate_parts.enabled)));
+    f.push_back(DoubleField("separate_parts.cluster_radius",
+                            "x eps: grid cell that links dropped vertices into clusters",
+                            M(separate_parts.cluster_radius)));
+    f.push_back(DoubleField("separate_parts.anchor_radius",
+                            "x eps: body vertices around a cluster that fit its mirror",
+                            M(separate_parts.anchor_radius)));
+    f.push_back(IntField("separate_parts.min_anchors", "at least this many body vertices",
+                         M(separate_parts.min_anchors)));
+    f.push_back(IntField("separate_parts.icp_iterations",
+                         "rigid ICP steps of a placed cluster onto the dropped vertices",
+                         M(separate_parts.icp_iterations)));
     f.push_back(IntField("num_threads", "threads for independent stages", M(num_threads)));
     const DetectOptions defaults;
     for (auto& x : f) x.info.default_value = x.get(defaults);

@@ -267,6 +267,7 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
   // --- prepare: clean, unit area.
   clock.Start();
   ctx.input_vertices = mesh.num_vertices();
+  ctx.input_V = mesh.V;
   ctx.cleaned = CleanMesh(mesh, "mesh", o.clean);
   ctx.F = ctx.cleaned.mesh.F;
   const Eigen::RowVector3d centroid = ctx.cleaned.mesh.V.colwise().mean();
@@ -562,9 +563,25 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   // --- back to the input numbering.
   const int n_in = ctx.input_vertices;
   result.vertex_map.resize(n_in);
+  std::vector<bool> body(static_cast<size_t>(n_in));
+  bool any_dropped = false;
   for (int v = 0; v < n_in; ++v) {
     const int c = cleaned.old_to_new[v];
+    body[static_cast<size_t>(v)] = c >= 0;
+    any_dropped = any_dropped || c < 0;
     result.vertex_map[v] = c < 0 ? v : cleaned.new_to_old[T[c]];
+  }
+  if (o.separate_parts.enabled && any_dropped && ctx.input_V.rows() == n_in) {
+    // eps of the body in input units (V has unit area, V = (V_in - c) * scale).
+    const double eps_in = 1.0 / (std::sqrt(20.0 * M_PI) * ctx.scale);
+    // A split non-manifold vertex maps through its first copy; its other copies'
+    // images are the same input vertex, so the body map stays in the body.
+    SeparatePartsResult sp =
+        MapSeparateParts(ctx.input_V, result.vertex_map, body, eps_in, o.separate_parts);
+    result.vertex_map = std::move(sp.map);
+    result.separate_vertices = sp.vertices;
+    result.separate_clusters = sp.clusters;
+    clock.End("separate_parts");
   }
   auto to_input = [&](int v) { return cleaned.new_to_old[v]; };
   vset.points.clear();

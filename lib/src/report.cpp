@@ -14,6 +14,8 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["mesh"] = {{"vertices", r.num_vertices},
                {"faces", r.num_faces},
                {"repairs", r.repairs},
+               {"separate_vertices", r.separate_vertices},
+               {"separate_clusters", r.separate_clusters},
                {"max_geodesic_distance", r.max_geodesic_distance}};
   j["options"] = json::parse(DetectOptionsToJson(options, -1));
   json stages = json::array();

@@ -20,6 +20,8 @@
 //   refine        optional ZoomOut of C2                              (solvers.h)
 //   3.1 ConvertMap: C2 -> T, parts searched in their partner part     (convert_map.h)
 //   verify        involution rate and geodesic distortion of T -> confidence
+//   separate parts  the pieces CleanMesh dropped (eyes, teeth, isolated
+//                 vertices) mapped by the local mirror of T in space   (separate_parts.h)
 //
 // Beyond the paper (each switchable, see DetectOptions):
 //   - hypotheses: EstablishPairs' union of ambiguous maps may be wrong (a hand
@@ -52,6 +54,7 @@
 #include "pcofm/mesh.h"
 #include "pcofm/mesh_validation.h"
 #include "pcofm/sdf.h"
+#include "pcofm/separate_parts.h"
 #include "pcofm/solvers.h"
 
 namespace pcofm {
@@ -101,9 +104,10 @@ struct DetectOptions {
   bool refine_zoomout = true;
   int zoomout_start_k = 10;  // ZoomOut of C2 from this size up to basis.k
   int zoomout_step = 5;
-  int zoomout_samples = 2000;     // vertices the ZoomOut refinement works on
-  bool restrict_to_parts = true;  // ConvertMap searches parts in their partner part
-  int num_threads = 2;            // stages run concurrently where independent
+  int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
+  bool restrict_to_parts = true;        // ConvertMap searches parts in their partner part
+  SeparatePartsOptions separate_parts;  // the dropped pieces (separate_parts.enabled)
+  int num_threads = 2;                  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
 };
@@ -140,6 +144,9 @@ struct SymmetryResult {
   double confidence = 0;
   bool reliable = false;
   std::vector<std::string> repairs;  // what CleanMesh did
+  // Dropped vertices (other components, isolated vertices) given a mirror by
+  // MapSeparateParts, and in how many clusters; 0 when disabled or none.
+  int separate_vertices = 0, separate_clusters = 0;
   std::vector<StageTime> timings;
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
 };
@@ -167,6 +174,7 @@ struct PreparedShape {
   std::unique_ptr<HeatGeodesics> heat;
   std::vector<StageTime> timings;
   int input_vertices = 0;
+  Eigen::MatrixXd input_V;  // #V(input) x 3, input units (for MapSeparateParts)
 };
 
 // The first stages of DetectSymmetry (prepare, basis, descriptors).

@@ -1,0 +1,84 @@
+// `pcofm bench` on a two-pose benchmark the test writes itself: a mirror-built
+// animal (pcofm/shapes.h, exact symmetry known) whose file also holds pieces that
+// are not part of the body. Its ground truth is in the numbering of the body alone,
+// the way Kim et al.'s gorilla points are; the bench must notice and say so.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pcofm/bend.h"
+#include "pcofm/mesh_io.h"
+#include "pcofm/shapes.h"
+#include "support/testing.h"
+
+namespace pcofm {
+namespace {
+
+using json = nlohmann::json;
+
+// Six isolated vertices and a small closed sphere first, then the animal.
+Mesh WithPiecesFirst(const Mesh& body) {
+  const Mesh ball = MakeIcosphere(1, 0.01);
+  const int ni = 6, nb = ball.num_vertices();
+  Mesh m;
+  m.V.resize(ni + nb + body.num_vertices(), 3);
+  for (int i = 0; i < ni; ++i) m.V.row(i) = Eigen::RowVector3d(0.05 * i, 2.0, 0.0);
+  m.V.middleRows(ni, nb) = ball.V.rowwise() + Eigen::RowVector3d(0, 1.8, 0);
+  m.V.bottomRows(body.num_vertices()) = body.V;
+  m.F.resize(ball.num_faces() + body.num_faces(), 3);
+  m.F.topRows(ball.num_faces()) = ball.F.array() + ni;
+  m.F.bottomRows(body.num_faces()) = body.F.array() + ni + nb;
+  return m;
+}
+
+json ShapeResult(const std::string& out, const std::string& name) {
+  std::ifstream in(out + "/shapes/" + name + ".json");
+  return json::parse(in);
+}
+
+TEST(CliBench, GroundTruthInTheBodyNumberingIsDetectedAndScored) {
+  testing::TempDir dir;
+  const std::string tosca = dir.File("tosca");
+  std::filesystem::create_directories(tosca + "/kim");
+  AnimalOptions ao;
+  ao.target_vertices = 1500;
+  const GeneratedShape a = MakeMirrorAnimal(ao);
+  SaveMesh(tosca + "/beast0.off", WithPiecesFirst(a.mesh));
+  SaveMesh(tosca + "/beast1.off",
+           WithPiecesFirst(BendNearIsometric(a, {{"front_left_leg", 0.5}, {"tail", 0.5}}).mesh));
+  // 40 pairs in the body's numbering, starting at vertex 0 (which, read in the file's
+  // numbering, is an isolated vertex).
+  std::string pairs;
+  for (int v = 0; v < a.mesh.num_vertices(); v += a.mesh.num_vertices() / 40)
+    pairs += std::to_string(v) + " " + std::to_string(a.symmetry[static_cast<size_t>(v)]) + "\n";
+  testing::WriteFile(tosca + "/kim/beast.pairs", pairs);
+
+  const std::string common = std::string(PCOFM_CLI) + " bench --data-dir " + dir.path() +
+                             " --dataset tosca --gt kim --methods ours --quiet"
+                             " --set basis.k=60 --set agd.num_sources=80 --set zoomout_start_k=20";
+  std::string out, err;
+  ASSERT_EQ(testing::RunCommand(common + " --out " + dir.File("auto"), &out, &err), 0) << err;
+  ASSERT_EQ(
+      testing::RunCommand(common + " --gt-numbering input --out " + dir.File("input"), &out, &err),
+      0)
+      << err;
+  for (const char* name : {"beast0", "beast1"}) {
+    const json a_res = ShapeResult(dir.File("auto"), name);
+    EXPECT_EQ(a_res["gt_numbering"], "component") << name;
+    EXPECT_GE(a_res["methods"]["ours"]["rate"].get<double>(), 0.9) << name;
+    const json i_res = ShapeResult(dir.File("input"), name);
+    EXPECT_EQ(i_res["gt_numbering"], "input") << name;
+    // Read in the file's numbering the pairs are shifted by 48 vertices: nonsense.
+    EXPECT_LT(i_res["methods"]["ours"]["rate"].get<double>(), 0.5) << name;
+  }
+  EXPECT_NE(
+      testing::RunCommand(common + " --gt-numbering sideways --out " + dir.File("bad"), &out, &err),
+      0);
+  EXPECT_NE(err.find("--gt-numbering"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace pcofm
