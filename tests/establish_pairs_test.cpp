@@ -35,10 +35,11 @@ struct Figure {
   Eigen::MatrixXd hks, wks;
 };
 
-Figure MakeFigure(double noise) {
-  // head, left hand, right hand, left foot, right foot
-  const Eigen::MatrixXd P =
-      (Eigen::MatrixXd(5, 2) << 0, 1.0, -0.8, 0.3, 0.8, 0.3, -0.25, -1.0, 0.25, -1.0).finished();
+Figure MakeFigure(double noise,
+                  // head, left hand, right hand, left foot, right foot
+                  const Eigen::MatrixXd& P = (Eigen::MatrixXd(5, 2) << 0, 1.0, -0.8, 0.3, 0.8, 0.3,
+                                              -0.25, -1.0, 0.25, -1.0)
+                                                 .finished()) {
   std::mt19937 rng(7);
   std::normal_distribution<double> g(0.0, noise);
   Figure f;
@@ -85,6 +86,40 @@ TEST(EstablishPairs, InvolutionsOnlyScoresFewerMapsWithTheSameAnswer) {
   const SymmetricPairs p = EstablishPairs(f.ids, f.G, f.agd, f.hks, f.wks, o);
   EXPECT_EQ(p.maps_scored, 26);  // involutions of 5 elements
   EXPECT_EQ(p.involution, (std::vector<int>{0, 2, 1, 4, 3}));
+}
+
+// A posed figure (cf. TOSCA cat3): swapping the hands alone or the feet alone stays
+// below the D_iso bound, swapping both (the true reflection) does not.
+TEST(EstablishPairs, UnionDistortionFactorJoinsThePartialSymmetries) {
+  const Eigen::MatrixXd P =
+      (Eigen::MatrixXd(5, 2) << 0, 1.0, -0.77, 0.34, 0.89, 0.34, -0.06, -1.06, 0.08, -1.17)
+          .finished();
+  const Figure f = MakeFigure(0.0, P);
+  const double hands = ScorePointMap({0, 2, 1, 3, 4}, f.G, f.agd, f.hks, f.wks).mean_distortion;
+  const double feet = ScorePointMap({0, 1, 2, 4, 3}, f.G, f.agd, f.hks, f.wks).mean_distortion;
+  const double both = ScorePointMap({0, 2, 1, 4, 3}, f.G, f.agd, f.hks, f.wks).mean_distortion;
+  EstablishPairsOptions o;
+  o.max_mean_distortion = 0.03;
+  ASSERT_LT(std::max(hands, feet), o.max_mean_distortion);
+  ASSERT_GT(both, o.max_mean_distortion);
+  ASSERT_LT(both, 1.5 * o.max_mean_distortion);
+
+  o.union_distortion_factor = 0;  // the largest bounded involution only: one pair
+  SymmetricPairs p = EstablishPairs(f.ids, f.G, f.agd, f.hks, f.wks, o);
+  ASSERT_EQ(p.pairs.size(), 1u);
+  EXPECT_EQ(p.pairs[0], std::make_pair(11, 12));  // the less distorted of the two
+
+  o.union_distortion_factor = 1.5;  // the feet join: the full reflection
+  p = EstablishPairs(f.ids, f.G, f.agd, f.hks, f.wks, o);
+  std::vector<std::pair<int, int>> pairs = p.pairs;
+  std::sort(pairs.begin(), pairs.end());
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0], std::make_pair(11, 12));
+  EXPECT_EQ(pairs[1], std::make_pair(13, 14));
+
+  o.union_distortion_factor = 1.1;  // the combined map exceeds 1.1 x the bound
+  ASSERT_GT(both, 1.1 * o.max_mean_distortion);
+  EXPECT_EQ(EstablishPairs(f.ids, f.G, f.agd, f.hks, f.wks, o).pairs.size(), 1u);
 }
 
 TEST(ScorePointMap, IdentityHasZeroDistortionAndAWrongMapDoesNot) {

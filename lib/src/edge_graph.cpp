@@ -6,8 +6,7 @@
 
 namespace pcofm::internal {
 
-EdgeGraph BuildEdgeGraph(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
-  const int n = static_cast<int>(V.rows());
+EdgeGraph BuildEdgeAdjacency(int n, const Eigen::MatrixXi& F) {
   std::vector<std::pair<int, int>> pairs;
   pairs.reserve(static_cast<size_t>(F.rows()) * 6);
   for (Eigen::Index t = 0; t < F.rows(); ++t)
@@ -22,13 +21,18 @@ EdgeGraph BuildEdgeGraph(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   EdgeGraph g;
   g.offset.assign(static_cast<size_t>(n) + 1, 0);
   g.nbr.resize(pairs.size());
-  g.len.resize(pairs.size());
   for (const auto& p : pairs) ++g.offset[static_cast<size_t>(p.first) + 1];
   for (int v = 0; v < n; ++v) g.offset[v + 1] += g.offset[v];
-  for (size_t e = 0; e < pairs.size(); ++e) {
-    g.nbr[e] = pairs[e].second;
-    g.len[e] = (V.row(pairs[e].first) - V.row(pairs[e].second)).norm();
-  }
+  for (size_t e = 0; e < pairs.size(); ++e) g.nbr[e] = pairs[e].second;
+  return g;
+}
+
+EdgeGraph BuildEdgeGraph(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  EdgeGraph g = BuildEdgeAdjacency(static_cast<int>(V.rows()), F);
+  g.len.resize(g.nbr.size());
+  for (int v = 0; v < g.num_vertices(); ++v)
+    for (int e = g.offset[v]; e < g.offset[v + 1]; ++e)
+      g.len[e] = (V.row(v) - V.row(g.nbr[e])).norm();
   return g;
 }
 

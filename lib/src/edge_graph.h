@@ -17,6 +17,8 @@ struct EdgeGraph {
 };
 
 EdgeGraph BuildEdgeGraph(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+// The same adjacency for n vertices, without edge lengths (len stays empty).
+EdgeGraph BuildEdgeAdjacency(int n, const Eigen::MatrixXi& F);
 
 // Multi-source Dijkstra. dist (size #V) receives the distance to the nearest
 // source (+inf where unreachable).

@@ -202,7 +202,7 @@ const std::vector<Field>& Fields() {
     f.push_back(DoubleField("pairs.max_mean_distortion", "largest: bound on the involution's D_iso",
                             M(pairs.max_mean_distortion)));
     f.push_back(DoubleField("pairs.union_distortion_factor",
-                            "largest: other pairs join while D_iso <= factor x bound (0: off)",
+                            "largest: other pairs join while D_iso <= factor x bound (0: off; default 1.5)",
                             M(pairs.union_distortion_factor)));
     f.push_back(
         DoubleField("pairs.pair_wks_max",

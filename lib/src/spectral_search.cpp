@@ -40,22 +40,7 @@ inline double Dist2(const double* a, const double* b, int k) {
 SpectralSearch::SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F,
                                const SpectralSearchOptions& options)
     : points_(std::move(points)), options_(options) {
-  const int n = static_cast<int>(points_.rows());
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(static_cast<size_t>(F.rows()) * 6);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = F(f, c), b = F(f, (c + 1) % 3);
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  offsets_.assign(static_cast<size_t>(n) + 1, 0);
-  for (const auto& e : edges) ++offsets_[static_cast<size_t>(e.first) + 1];
-  for (int i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  neighbors_.resize(edges.size());
-  for (size_t i = 0; i < edges.size(); ++i) neighbors_[i] = edges[i].second;
+  graph_ = internal::BuildEdgeAdjacency(static_cast<int>(points_.rows()), F);
 }
 
 std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries,
@@ -99,8 +84,8 @@ std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries,
       for (bool moved = true; moved;) {
         moved = false;
         const int at = best;
-        for (int e = offsets_[at]; e < offsets_[at + 1]; ++e) {
-          const int w = neighbors_[e];
+        for (int e = graph_.offset[at]; e < graph_.offset[at + 1]; ++e) {
+          const int w = graph_.nbr[e];
           if (!allowed[w]) continue;
           const double d = Dist2(points_.row(w).data(), qp, k);
           if (d < bd) {

@@ -17,6 +17,8 @@
 
 #include <Eigen/Core>
 
+#include "edge_graph.h"
+
 namespace pcofm::internal {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -30,7 +32,8 @@ struct SpectralSearchOptions {
 class SpectralSearch {
  public:
   // points: #V x k embedding (row y = Phi_y); F: #F x 3 faces of the mesh.
-  SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F, const SpectralSearchOptions& options = {});
+  SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F,
+                 const SpectralSearchOptions& options = {});
 
   // For each query row, the nearest of `targets` (vertex ids; empty = all).
   std::vector<int> Nearest(const RowMatrix& queries, const std::vector<int>& targets) const;
@@ -39,7 +42,7 @@ class SpectralSearch {
 
  private:
   RowMatrix points_;
-  std::vector<int> offsets_, neighbors_;
+  internal::EdgeGraph graph_;  // mesh edges (no lengths), for the descent
   SpectralSearchOptions options_;
 };
 
