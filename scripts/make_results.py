@@ -225,6 +225,12 @@ def main():
         w("## Table 3: TOSCA with Kim et al.'s ground truth (gorilla included)\n")
         m3 = [m for m in ("paper", "ours") if m in tk["methods"]]
         w(per_class(tk, m3, PAPER_T3, ["MT", "BIM", "Ours"]) + "\n")
+        comp = [x["name"] for x in tk["shapes"] if x.get("gt_numbering") == "component"]
+        if comp:
+            w(f"Kim's points of {', '.join(comp)} are read in the numbering of the mesh's "
+              "largest connected component (`--gt-numbering auto`): read in the file's "
+              "numbering they fall on teeth and on vertices no face uses "
+              "([docs/benchmark.md](benchmark.md#data)).\n")
     if sk:
         w("## Table 4: SCAPE with Kim et al.'s ground truth\n")
         m4 = [m for m in ("paper", "ours") if m in sk["methods"]]

@@ -11,7 +11,6 @@ views per shape would be nicer; one oblique view keeps the figure small.
 """
 import argparse
 import json
-import lzma
 import os
 import sys
 
@@ -21,22 +20,30 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from off_file import read_off  # noqa: E402
 
-def read_off(path):
-    opener = lzma.open if path.endswith(".xz") else open
-    with opener(path, "rt") as f:
-        tokens = []
-        for line in f:
-            line = line.split("#", 1)[0].strip()
-            if line:
-                tokens.extend(line.split())
-    if not tokens[0].upper().endswith("OFF"):
-        sys.exit(f"plot_failures.py: {path}: not an OFF file")
-    i = 1
-    nv, nf = int(tokens[i]), int(tokens[i + 1])
-    i += 3
-    V = np.array(tokens[i:i + 3 * nv], dtype=float).reshape(nv, 3)
-    return V
+
+def largest_component(nv, faces):
+    """Vertices of the largest edge-connected component, in file order."""
+    parent = list(range(nv))
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for a, b, c in faces:
+        for u, w in ((a, b), (b, c)):
+            ru, rw = find(u), find(w)
+            if ru != rw:
+                parent[ru] = rw
+    used = sorted({v for f in faces for v in f})
+    roots = {}
+    for v in used:
+        roots.setdefault(find(v), []).append(v)
+    return np.array(max(roots.values(), key=len))
 
 
 def main():
@@ -58,10 +65,13 @@ def main():
     for k, s in enumerate(shapes):
         dataset = "scape" if s["class"] == "scape" else "tosca"
         mesh = os.path.join(a.data_dir, dataset, s["name"] + ".off.xz")
-        V = read_off(mesh)
+        verts, faces = read_off(mesh)
+        V = np.array(verts, dtype=float)
         pairs_path = (os.path.join(a.data_dir, "scape", "kim.pairs") if dataset == "scape" else
                       os.path.join(a.data_dir, "tosca", gt, s["class"] + ".pairs"))
         pairs = np.loadtxt(pairs_path, dtype=int).reshape(-1, 2)
+        if s.get("gt_numbering") == "component":  # see docs/benchmark.md
+            pairs = largest_component(len(verts), faces)[pairs]
         err = np.asarray(s["methods"][a.method]["errors"], dtype=float)
         ax = fig.add_subplot(1, len(shapes), k + 1, projection="3d")
         sub = V[::max(1, len(V) // 3000)]

@@ -2,41 +2,17 @@
 """Midpoint (1-to-4) subdivision of a triangle mesh, for the memory test of
 docs/reliability.md. Pure Python (no numpy); reads .off or .off.xz, writes .off.
 
-    python3 tests/bench/subdivide_off.py IN.off[.xz] OUT.off [LEVELS]
+    python3 scripts/subdivide_off.py IN.off[.xz] OUT.off [LEVELS]
 
 Each level adds one vertex per edge and splits every triangle into four, so
 #V grows about 4x per level. The output is written to OUT (put it in /tmp:
 meshes derived from the data sets are not to be committed).
 """
-import lzma
+import os
 import sys
 
-
-def read_off(path):
-    opener = lzma.open if path.endswith(".xz") else open
-    with opener(path, "rt") as f:
-        tokens = []
-        for line in f:
-            line = line.split("#", 1)[0].strip()
-            if line:
-                tokens.extend(line.split())
-    if not tokens[0].endswith("OFF"):
-        raise SystemExit(path + ": not an OFF file")
-    pos = 1
-    nv, nf = int(tokens[pos]), int(tokens[pos + 1])
-    pos += 3
-    verts = []
-    for _ in range(nv):
-        verts.append(tuple(float(t) for t in tokens[pos:pos + 3]))
-        pos += 3
-    faces = []
-    for _ in range(nf):
-        n = int(tokens[pos])
-        idx = [int(t) for t in tokens[pos + 1:pos + 1 + n]]
-        pos += 1 + n
-        for k in range(1, n - 1):
-            faces.append((idx[0], idx[k], idx[k + 1]))
-    return verts, faces
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from off_file import read_off  # noqa: E402
 
 
 def subdivide(verts, faces):
