@@ -56,6 +56,17 @@ PAPER_T3 = {  # class: (MT, BIM, Ours, MT mesh, BIM mesh, Ours mesh)
 PAPER_T4 = (82, 84.8, 91.7, "51/71", "54/71", "69/71")
 
 
+# What each ablation method of the TOSCA U run switches off (docs/pipeline.md).
+ABLATION = {
+    "refine_zoomout=false": "ZoomOut refinement of C2",
+    "restrict_to_parts=false": "part-restricted ConvertMap (plain nearest neighbours)",
+    "pairs.pair_wks_threshold=0": "per-pair WKS check of P1",
+    "pairs.union_distortion_factor=0": "partial symmetries joining P1",
+    "retry_unreliable=false": "retry of an unreliable map with a relaxed D_iso bound",
+    "pairs.selection=union": "largest involution (back to the paper's union of ambiguous maps)",
+}
+
+
 def load(d):
     if not d:
         return None
@@ -221,6 +232,21 @@ def main():
     w("## Table 2: without and with the voting scheme, on U\n")
     m2 = [m for m in ("paper-novote", "paper", "ours-novote", "ours") if m in tu["methods"]]
     w(per_class(tu, m2, PAPER_T2, ["without", "with"]) + "\n")
+    abl = [m for m in tu["methods"] if m.startswith("ours+")]
+    if abl:
+        w("## Ablation: one departure from the paper switched off at a time, on U\n")
+        w("Each row is `ours` with one option changed (`pcofm bench --methods ours+NAME=VALUE`; "
+          "docs/pipeline.md explains each departure). Same run, same shapes, same "
+          "preparation.\n")
+        w("| method | what is switched off | rate | mesh rate | rate - ours |")
+        w("|---|---|---|---|---|")
+        base = stats(tu["shapes"], "ours")
+        w(f"| ours | nothing | {cell(base)} | {mcell(base)} | |")
+        for m in abl:
+            st = stats(tu["shapes"], m)
+            what = ABLATION.get(m[len("ours+"):], "")
+            w(f"| {m} | {what} | {cell(st)} | {mcell(st)} | {st[0] - base[0]:+.1f} |")
+        w("")
     if tk:
         w("## Table 3: TOSCA with Kim et al.'s ground truth (gorilla included)\n")
         m3 = [m for m in ("paper", "ours") if m in tk["methods"]]
@@ -302,7 +328,7 @@ def main():
     w("```")
     w("B=build/bin/pcofm")
     w("/usr/bin/time -v $B bench --dataset tosca --gt u --methods "
-      "ours,ours-novote,paper,ls,ir --jobs 2 --out R/tosca-u 2> R/tosca-u.log")
+      + ",".join(tu["methods"]) + " --jobs 2 --out R/tosca-u 2> R/tosca-u.log")
     w("/usr/bin/time -v $B bench --dataset tosca --gt kim --methods ours --jobs 2 "
       "--out R/tosca-kim 2> R/tosca-kim.log")
     w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods ours --jobs 2 "

@@ -38,7 +38,8 @@ const Fixture& Animal() {
     AnimalOptions ao;
     ao.target_vertices = 2000;
     x->shape = MakeMirrorAnimal(ao);
-    x->bent = BendNearIsometric(x->shape, {{"front_left_leg", 0.5}, {"tail", 0.6}, {"neck", 0.3}}).mesh;
+    x->bent =
+        BendNearIsometric(x->shape, {{"front_left_leg", 0.5}, {"tail", 0.6}, {"neck", 0.3}}).mesh;
     x->prepared = PrepareShape(x->bent, SmallOptions());
     return x;
   }();
@@ -150,6 +151,40 @@ TEST(DetectSymmetry, BentHumanoidAbove95Percent) {
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
 }
 
+// The retry of an unreliable map (DetectOptions::retry_unreliable): a reliable map
+// is returned as it is; an unreliable one triggers one more run with a relaxed
+// D_iso bound, and the more confident of the two maps comes back.
+TEST(DetectSymmetry, RetryOnlyWhenUnreliableAndKeepsTheMoreConfidentMap) {
+  const Fixture& f = Animal();
+  const SymmetryResult good = DetectSymmetry(f.prepared, SmallOptions());
+  ASSERT_TRUE(good.reliable);
+  EXPECT_FALSE(good.retried);
+  for (const auto& t : good.timings) EXPECT_NE(t.name, "retry");
+
+  BlobOptions bo;  // seed 2: no symmetry, the map is flagged (confidence ~0)
+  bo.target_vertices = 1500;
+  bo.seed = 2;
+  const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
+  DetectOptions off = SmallOptions();
+  off.retry_unreliable = false;
+  const SymmetryResult once = DetectSymmetry(blob, off);
+  ASSERT_FALSE(once.reliable);
+  ASSERT_EQ(once.path, "pairs");
+  EXPECT_FALSE(once.retried);
+  DetectOptions relaxed = off;
+  relaxed.pairs.max_mean_distortion *= SmallOptions().retry_distortion_factor;
+  const SymmetryResult second = DetectSymmetry(blob, relaxed);
+
+  const SymmetryResult r = DetectSymmetry(blob, SmallOptions());
+  EXPECT_TRUE(r.retried);
+  EXPECT_EQ(r.retry_kept, second.confidence > once.confidence);
+  EXPECT_EQ(r.confidence, std::max(once.confidence, second.confidence));
+  EXPECT_EQ(r.vertex_map, r.retry_kept ? second.vertex_map : once.vertex_map);
+  EXPECT_EQ(std::count_if(r.timings.begin(), r.timings.end(),
+                          [](const StageTime& t) { return t.name == "retry"; }),
+            1);
+}
+
 TEST(DetectSymmetry, PaperConfigurationAlsoWorks) {
   const Fixture& f = Animal();
   DetectOptions o = SmallOptions();
@@ -194,7 +229,8 @@ TEST(SampledZoomOut, UpsamplesATruncatedTrueMap) {
   std::vector<int> truth(n);
   for (int v = 0; v < n; ++v)
     truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
-  const Eigen::MatrixXd C60 = PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, 60);
+  const Eigen::MatrixXd C60 =
+      PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, 60);
   SampledZoomOutOptions zo;
   zo.num_samples = 1500;
   const Eigen::MatrixXd C = SampledZoomOut(C60.topLeftCorner(15, 15), p.basis, 60, zo);

@@ -90,6 +90,8 @@ void Paper(DetectOptions* o) {
   o->pairs.pair_wks_threshold = 0;
   o->restrict_to_parts = false;
   o->solver.max_iterations = SolverOptions{}.max_iterations;  // to convergence, no ZoomOut after
+  o->retry_unreliable = false;
+  o->separate_parts.enabled = false;
 }
 
 std::vector<Method> AllMethods() {
@@ -245,6 +247,8 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
       r["confidence"] = res.confidence;
       r["reliable"] = res.reliable;
       r["path"] = res.path;
+      r["retried"] = res.retried;
+      r["retry_kept"] = res.retry_kept;
       r["hypothesis"] = res.hypothesis;
       r["pairs_p1"] = res.pairs.pairs.size();
       r["voted_p2"] = res.voted_pairs.size();

@@ -201,9 +201,10 @@ const std::vector<Field>& Fields() {
         M(pairs.selection)));
     f.push_back(DoubleField("pairs.max_mean_distortion", "largest: bound on the involution's D_iso",
                             M(pairs.max_mean_distortion)));
-    f.push_back(DoubleField("pairs.union_distortion_factor",
-                            "largest: other pairs join while D_iso <= factor x bound (0: off; default 1.5)",
-                            M(pairs.union_distortion_factor)));
+    f.push_back(
+        DoubleField("pairs.union_distortion_factor",
+                    "largest: other pairs join while D_iso <= factor x bound (0: off; default 1.5)",
+                    M(pairs.union_distortion_factor)));
     f.push_back(
         DoubleField("pairs.pair_wks_max",
                     "P1 pairs between the threshold and this must be mutual best WKS matches",
@@ -300,6 +301,12 @@ const std::vector<Field>& Fields() {
     f.push_back(IntField("separate_parts.icp_iterations",
                          "rigid ICP steps of a placed cluster onto the dropped vertices",
                          M(separate_parts.icp_iterations)));
+    f.push_back(BoolField("retry_unreliable",
+                          "confidence < 0.5: run again with a relaxed D_iso bound, keep the better",
+                          M(retry_unreliable)));
+    f.push_back(DoubleField("retry_distortion_factor",
+                            "the retry's pairs.max_mean_distortion factor",
+                            M(retry_distortion_factor)));
     f.push_back(IntField("num_threads", "threads for independent stages", M(num_threads)));
     const DetectOptions defaults;
     for (auto& x : f) x.info.default_value = x.get(defaults);

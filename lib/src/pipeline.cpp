@@ -349,7 +349,10 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
   return r;
 }
 
-SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
+namespace {
+
+// Algorithm 1 once, with the options as given (DetectSymmetry adds the retry).
+SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o) {
   SymmetryResult result;
   StageClock clock(&result.timings, &o.progress);
   const auto t_total = Clock::now();
@@ -601,6 +604,39 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   for (auto& p : result.voted_pairs) p.source = to_input(p.source), p.target = to_input(p.target);
   result.timings.push_back({"total", Seconds(t_total)});
   return result;
+}
+
+}  // namespace
+
+SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
+  if (o.retry_unreliable && !(o.retry_distortion_factor > 0))
+    throw Error("retry_distortion_factor", "must be positive");
+  const auto t_total = Clock::now();
+  SymmetryResult first = DetectOnce(ctx, o);
+  if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
+      o.pairs.selection != PairSelection::kLargestInvolution)
+    return first;
+  // The map failed its own check. The usual cause is a D_iso bound that rejected the
+  // full reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run
+  // again with the bound relaxed and keep the more confident of the two maps.
+  DetectOptions relaxed = o;
+  relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
+  relaxed.progress = nullptr;
+  const auto t_retry = Clock::now();
+  SymmetryResult second = DetectOnce(ctx, relaxed);
+  const double retry_seconds = Seconds(t_retry);
+  if (o.progress) o.progress("retry", retry_seconds);
+  const bool keep_second = second.confidence > first.confidence;
+  SymmetryResult kept = keep_second ? std::move(second) : std::move(first);
+  if (keep_second) kept.timings = first.timings;
+  kept.timings.erase(std::remove_if(kept.timings.begin(), kept.timings.end(),
+                                    [](const StageTime& t) { return t.name == "total"; }),
+                     kept.timings.end());
+  kept.timings.push_back({"retry", retry_seconds});
+  kept.timings.push_back({"total", Seconds(t_total)});
+  kept.retried = true;
+  kept.retry_kept = keep_second;
+  return kept;
 }
 
 }  // namespace pcofm

@@ -54,6 +54,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["distortion"] = r.distortion;
   j["reliable"] = r.reliable;
   j["path"] = r.path;
+  j["retry"] = {{"ran", r.retried}, {"kept", r.retry_kept}};
   j["fallback_used"] = r.path == "fallback";
   j["hypothesis"] = r.hypothesis;
   j["hypothesis_scores"] = r.hypothesis_scores;

@@ -33,6 +33,9 @@
 //     eigenfunctions that induces the least distorted non-trivial involution, and
 //     refined by ZoomOut. The report says which path ran.
 //   - ZoomOut refinement of C2.
+//   - retry: a map that fails its own check (confidence < 0.5) is computed again
+//     with a relaxed D_iso bound; the more confident map is returned.
+//   - separate parts: pieces the clean-up dropped get the local mirror (separate_parts.h).
 #pragma once
 
 #include <functional>
@@ -107,7 +110,12 @@ struct DetectOptions {
   int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;        // ConvertMap searches parts in their partner part
   SeparatePartsOptions separate_parts;  // the dropped pieces (separate_parts.enabled)
-  int num_threads = 2;                  // stages run concurrently where independent
+  // A map whose confidence is below 0.5 (path "pairs", selection "largest") is
+  // computed again with pairs.max_mean_distortion x retry_distortion_factor; the
+  // more confident of the two is returned (SymmetryResult::retried / retry_kept).
+  bool retry_unreliable = true;
+  double retry_distortion_factor = 1.5;
+  int num_threads = 2;  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
 };
@@ -147,6 +155,9 @@ struct SymmetryResult {
   // Dropped vertices (other components, isolated vertices) given a mirror by
   // MapSeparateParts, and in how many clusters; 0 when disabled or none.
   int separate_vertices = 0, separate_clusters = 0;
+  // retried: the first map was unreliable and a run with a relaxed D_iso bound
+  // followed; retry_kept: that run's map is the one returned.
+  bool retried = false, retry_kept = false;
   std::vector<StageTime> timings;
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
 };
