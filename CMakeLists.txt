@@ -55,6 +55,15 @@ if(PCOFM_SANITIZE)
   # EIGEN_MAX_ALIGN_BYTES, so keep the same allocation ABI as libceres.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
+# Test time limits are multiplied by this: the sanitized suite runs 3-10x slower.
+if(PCOFM_SANITIZE)
+  set(PCOFM_TIMEOUT_SCALE 5)
+else()
+  set(PCOFM_TIMEOUT_SCALE 1)
+endif()
+math(EXPR _pcofm_t60 "60 * ${PCOFM_TIMEOUT_SCALE}")
+math(EXPR _pcofm_t120 "120 * ${PCOFM_TIMEOUT_SCALE}")
+math(EXPR _pcofm_t300 "300 * ${PCOFM_TIMEOUT_SCALE}")
 
 # Before any subdirectory, so that examples/ and python/ can register tests too.
 if(PCOFM_BUILD_TESTS)

@@ -56,13 +56,13 @@ if(PCOFM_BUILD_TESTS)
     add_test(NAME python.${name}
       COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT "${PCOFM_PYTEST_ENV}")
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT ${_pcofm_t300} ENVIRONMENT "${PCOFM_PYTEST_ENV}")
   endforeach()
   # The worked example of docs/python.md, headless.
   add_test(NAME python.example_detect_and_plot
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/detect_and_plot.py
             --out ${CMAKE_CURRENT_BINARY_DIR}/detect_and_plot.png
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(python.example_detect_and_plot PROPERTIES TIMEOUT 300
+  set_tests_properties(python.example_detect_and_plot PROPERTIES TIMEOUT ${_pcofm_t300}
     ENVIRONMENT "${PCOFM_PYTEST_ENV}")
 endif()

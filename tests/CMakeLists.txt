@@ -19,7 +19,7 @@ foreach(src ${PCOFM_TESTS})
   target_compile_definitions(${name} PRIVATE
     PCOFM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     PCOFM_CLI="$<TARGET_FILE:pcofm_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${_pcofm_t60} PROPERTIES TIMEOUT ${_pcofm_t300})
 endforeach()
 
 # The installed CMake package, used by an outside project (tests/install_consumer).
@@ -28,4 +28,4 @@ add_test(NAME InstallConsumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run_test.cmake)
-set_tests_properties(InstallConsumer PROPERTIES TIMEOUT 300)
+set_tests_properties(InstallConsumer PROPERTIES TIMEOUT ${_pcofm_t300})
