@@ -2,7 +2,7 @@
 //
 // DetectSymmetry works on the largest connected component (CleanMesh). Character
 // meshes often carry more pieces: eyes, teeth, gums, buttons, and vertices no face
-// uses (TOSCA's gorillas: 37 separate shells in the mouth and 1,328 isolated
+// uses (TOSCA's gorillas: 37 separate shells in the head and 1,328 isolated
 // vertices). Nothing intrinsic links such a piece to the body, so its mirror is found
 // in space, from the map on the body around it:
 //
