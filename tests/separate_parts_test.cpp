@@ -9,6 +9,7 @@
 
 #include "pcofm/bend.h"
 #include "pcofm/error.h"
+#include "pcofm/laplacian.h"
 #include "pcofm/pipeline.h"
 #include "pcofm/separate_parts.h"
 #include "pcofm/shapes.h"
@@ -95,14 +96,7 @@ const GeneratedShape& Animal() {
 }
 
 // eps = sqrt(area / (20 pi)) of the animal.
-double Eps(const Mesh& m) {
-  double area = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    area += 0.5 * (b - a).cross(c - a).norm();
-  }
-  return std::sqrt(area / (20.0 * M_PI));
-}
+double Eps(const Mesh& m) { return std::sqrt(SurfaceArea(m.V, m.F) / (20.0 * M_PI)); }
 
 int CountWrongPieces(const Scene& s, const std::vector<int>& map) {
   int wrong = 0;

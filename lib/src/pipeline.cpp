@@ -267,8 +267,11 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
   // --- prepare: clean, unit area.
   clock.Start();
   ctx.input_vertices = mesh.num_vertices();
-  ctx.input_V = mesh.V;
   ctx.cleaned = CleanMesh(mesh, "mesh", o.clean);
+  // Kept only when clean-up dropped vertices: MapSeparateParts needs their positions.
+  if (std::find(ctx.cleaned.old_to_new.begin(), ctx.cleaned.old_to_new.end(), -1) !=
+      ctx.cleaned.old_to_new.end())
+    ctx.input_V = mesh.V;
   ctx.F = ctx.cleaned.mesh.F;
   const Eigen::RowVector3d centroid = ctx.cleaned.mesh.V.colwise().mean();
   const double area = SurfaceArea(ctx.cleaned.mesh.V, ctx.F);

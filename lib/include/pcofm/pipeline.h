@@ -185,7 +185,7 @@ struct PreparedShape {
   std::unique_ptr<HeatGeodesics> heat;
   std::vector<StageTime> timings;
   int input_vertices = 0;
-  Eigen::MatrixXd input_V;  // #V(input) x 3, input units (for MapSeparateParts)
+  Eigen::MatrixXd input_V;  // #V(input) x 3, input units, if clean-up dropped vertices; else empty
 };
 
 // The first stages of DetectSymmetry (prepare, basis, descriptors).
