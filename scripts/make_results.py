@@ -64,6 +64,7 @@ ABLATION = {
     "pairs.union_distortion_factor=0": "partial symmetries joining P1",
     "retry_unreliable=false": "retry of an unreliable map with a relaxed D_iso bound",
     "pairs.selection=union": "largest involution (back to the paper's union of ambiguous maps)",
+    "orientation_weight=0": "orientation-reversing terms in Eq. 6",
 }
 
 

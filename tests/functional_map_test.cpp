@@ -103,6 +103,39 @@ TEST(Terms, GradientsMatchFiniteDifferences) {
   }
 }
 
+TEST(Terms, OperatorOnALeadingBlockMatchesTheDenseEvaluation) {
+  // X, Y confined to the leading m x m block take the block path; its value and
+  // gradient must equal the dense formula E = C X - Y C (computed here by hand) and
+  // the gradient must match finite differences.
+  std::mt19937 rng(11);
+  const int k = 9, m = 4;
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(k, k), Y = Eigen::MatrixXd::Zero(k, k);
+  X.topLeftCorner(m, m) = Gaussian(m, m, rng);
+  Y.topLeftCorner(m, m) = Gaussian(m, m, rng);
+  const OperatorCommutativityTerm op(X, Y);
+  EXPECT_EQ(op.active_block(), m);
+  EXPECT_EQ(OperatorCommutativityTerm(Gaussian(k, k, rng), Gaussian(k, k, rng)).active_block(), k);
+  const Eigen::MatrixXd C = Gaussian(k, k, rng);
+  const Eigen::MatrixXd E = C * X - Y * C;
+  Eigen::MatrixXd G;
+  EXPECT_NEAR(op.Evaluate(C, &G), E.squaredNorm(), 1e-12 * E.squaredNorm());
+  EXPECT_LT((G - 2.0 * (E * X.transpose() - Y.transpose() * E)).norm(), 1e-12 * G.norm());
+  ExpectGradientMatchesFiniteDifferences(
+      [&](const Eigen::MatrixXd& Z, Eigen::MatrixXd* g) { return op.Evaluate(Z, g); }, C, 1e-8);
+  // On an orthogonal Q the m x m shortcut has the same value and Riemannian gradient
+  // (dense and block operators alike).
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Gaussian(k, k, rng));
+  const Eigen::MatrixXd Q = qr.householderQ();
+  const OperatorCommutativityTerm dense(Gaussian(k, k, rng), Gaussian(k, k, rng));
+  for (const OperatorCommutativityTerm* t : {&op, &dense}) {
+    Eigen::MatrixXd g1, g2;
+    const double f1 = t->Evaluate(Q, &g1), f2 = t->EvaluateOrthogonal(Q, &g2);
+    EXPECT_NEAR(f1, f2, 1e-12 * f1);
+    const Eigen::MatrixXd s1 = Q.transpose() * g1, s2 = Q.transpose() * g2;
+    EXPECT_LT(((s1 - s1.transpose()) - (s2 - s2.transpose())).norm(), 1e-12 * s1.norm());
+  }
+}
+
 TEST(Terms, AnalyticValues) {
   // ||C R - R C||^2 = sum C_ij^2 (l_i - l_j)^2; ||C X - Y C||^2 with Y = -X, C = I is 4 ||X||^2.
   const int k = 3;

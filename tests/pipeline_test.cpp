@@ -9,6 +9,7 @@
 #include "pcofm/convert_map.h"
 #include "pcofm/evaluation.h"
 #include "pcofm/geodesics.h"
+#include "pcofm/orientation.h"
 #include "pcofm/pipeline.h"
 #include "pcofm/pointwise_map.h"
 #include "pcofm/shapes.h"
@@ -220,6 +221,33 @@ TEST(ConvertMap, RecoversTheTruthFromItsFunctionalMap) {
   EXPECT_GT(static_cast<double>(agree) / n, 0.97);
   EXPECT_GE(fast_near, brute_near - n / 100);
   EXPECT_GT(static_cast<double>(fast_near) / n, 0.85);
+}
+
+// The orientation operator O_f (orientation.h) of a symmetric f anticommutes with
+// the reflection's functional map and commutes with the identity's; the
+// orientation term therefore prefers the reflection, and prefers it strongly.
+TEST(OrientationOperator, AnticommutesWithTheReflectionsMap) {
+  const Fixture& f = Animal();
+  const PreparedShape& p = f.prepared;
+  const int n = static_cast<int>(p.V.rows());
+  std::vector<int> truth(n);
+  for (int v = 0; v < n; ++v)
+    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  const int k = 20;
+  const Eigen::MatrixXd C = PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, k);
+  for (const Eigen::VectorXd& fn : {Eigen::VectorXd(p.agd.agd), Eigen::VectorXd(p.hks.col(5))}) {
+    const Eigen::MatrixXd O = OrientationOperator(p.V, p.F, fn, p.basis, k);
+    EXPECT_NEAR(O.norm(), 1.0, 1e-12);
+    const double anti = (C * O + O * C).norm(), comm = (C * O - O * C).norm();
+    EXPECT_LT(anti, 0.3 * comm) << "anti " << anti << " comm " << comm;
+    EXPECT_GT(comm, 1.5);  // ~ 2 ||O||: the identity would pay this
+  }
+  // An odd f (f o T = -f: the unbent shape's x, its mirror axis) flips the sign
+  // back: its operator commutes with the reflection's map.
+  Eigen::VectorXd odd(n);
+  for (int v = 0; v < n; ++v) odd(v) = f.shape.mesh.V(p.cleaned.new_to_old[v], 0);
+  const Eigen::MatrixXd Oodd = OrientationOperator(p.V, p.F, odd, p.basis, k);
+  EXPECT_LT((C * Oodd - Oodd * C).norm(), 0.2 * (C * Oodd + Oodd * C).norm());
 }
 
 TEST(SampledZoomOut, UpsamplesATruncatedTrueMap) {

@@ -53,7 +53,8 @@ d(T(u), u'); a shape's correspondence rate is the fraction of points with error
                       ours-novote  ours without the voting stage
                       paper        Algorithm 1 as published (union of the
                                    ambiguous maps, no per-pair WKS check, plain
-                                   nearest-neighbour conversion, no ZoomOut)
+                                   nearest-neighbour conversion, no ZoomOut,
+                                   no orientation terms)
                       paper-novote paper without voting (Table 2, left)
                       ls, ir       paper with the LS / IR solvers (Table 1)
                       wen-yin      paper with the Wen-Yin solver
@@ -92,6 +93,7 @@ void Paper(DetectOptions* o) {
   o->solver.max_iterations = SolverOptions{}.max_iterations;  // to convergence, no ZoomOut after
   o->retry_unreliable = false;
   o->separate_parts.enabled = false;
+  o->orientation_weight = 0;
 }
 
 std::vector<Method> AllMethods() {

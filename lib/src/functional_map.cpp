@@ -44,6 +44,11 @@ double QuadraticForm::Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradie
 }
 
 // ---------------------------------------------------------------------------
+double FunctionalMapTerm::EvaluateOrthogonal(const Eigen::MatrixXd& C,
+                                             Eigen::MatrixXd* gradient) const {
+  return Evaluate(C, gradient);
+}
+
 bool FunctionalMapTerm::AddToQuadraticForm(double, QuadraticForm*) const { return false; }
 
 std::shared_ptr<ceres::CostFunction> FunctionalMapTerm::MakeCostFunction(double*) const {
@@ -146,14 +151,55 @@ OperatorCommutativityTerm::OperatorCommutativityTerm(const Eigen::MatrixXd& X,
     throw Error("Y", "is " + Shape(Y) + " but X is " + Shape(X));
   CheckFinite(X, "X");
   CheckFinite(Y, "Y");
+  // The smallest m with X, Y exactly zero outside their leading m x m blocks
+  // (any() is true for a non-zero entry).
+  m_ = static_cast<int>(X.rows());
+  while (m_ > 1) {
+    const int j = m_ - 1;
+    if (X.row(j).any() || X.col(j).any() || Y.row(j).any() || Y.col(j).any()) break;
+    --m_;
+  }
+  norms_ = X.squaredNorm() + Y.squaredNorm();
+}
+
+double OperatorCommutativityTerm::EvaluateOrthogonal(const Eigen::MatrixXd& C,
+                                                     Eigen::MatrixXd* gradient) const {
+  CheckC(C, size());
+  const int m = m_;
+  const auto Xm = X_.topLeftCorner(m, m);
+  const auto Ym = Y_.topLeftCorner(m, m);
+  const auto C11 = C.topLeftCorner(m, m);
+  const Eigen::MatrixXd CX = C11 * Xm, YC = Ym * C11;
+  if (gradient != nullptr) {
+    gradient->setZero(size(), size());
+    gradient->topLeftCorner(m, m) = -2.0 * (YC * Xm.transpose() + Ym.transpose() * CX);
+  }
+  return norms_ - 2.0 * CX.cwiseProduct(YC).sum();
 }
 
 double OperatorCommutativityTerm::Evaluate(const Eigen::MatrixXd& C,
                                            Eigen::MatrixXd* gradient) const {
   CheckC(C, size());
-  const Eigen::MatrixXd E = C * X_ - Y_ * C;
-  if (gradient != nullptr) *gradient = 2.0 * (E * X_.transpose() - Y_.transpose() * E);
-  return E.squaredNorm();
+  const int k = size(), m = m_;
+  if (m == k) {
+    const Eigen::MatrixXd E = C * X_ - Y_ * C;
+    if (gradient != nullptr) *gradient = 2.0 * (E * X_.transpose() - Y_.transpose() * E);
+    return E.squaredNorm();
+  }
+  // X = [Xm 0; 0 0], Y = [Ym 0; 0 0]:  E = C X - Y C = [C11 Xm - Ym C11, -Ym C12; C21 Xm, 0],
+  // gradient 2 (E X^T - Y^T E) = 2 [E11 Xm^T - Ym^T E11, -Ym^T E12; E21 Xm^T, 0].
+  const auto Xm = X_.topLeftCorner(m, m);
+  const auto Ym = Y_.topLeftCorner(m, m);
+  const Eigen::MatrixXd E11 = C.topLeftCorner(m, m) * Xm - Ym * C.topLeftCorner(m, m);
+  const Eigen::MatrixXd E12 = -Ym * C.topRightCorner(m, k - m);
+  const Eigen::MatrixXd E21 = C.bottomLeftCorner(k - m, m) * Xm;
+  if (gradient != nullptr) {
+    gradient->setZero(k, k);
+    gradient->topLeftCorner(m, m) = 2.0 * (E11 * Xm.transpose() - Ym.transpose() * E11);
+    gradient->topRightCorner(m, k - m) = -2.0 * (Ym.transpose() * E12);
+    gradient->bottomLeftCorner(k - m, m) = 2.0 * (E21 * Xm.transpose());
+  }
+  return E11.squaredNorm() + E12.squaredNorm() + E21.squaredNorm();
 }
 
 std::shared_ptr<ceres::CostFunction> OperatorCommutativityTerm::MakeCostFunction(
@@ -371,7 +417,7 @@ double FunctionalMapProblem::EvaluateOrthogonal(const Eigen::MatrixXd& C,
   Eigen::MatrixXd g;
   for (int i : unfolded_) {
     const auto& t = terms_[i];
-    value += t.weight * t.term->Evaluate(C, gradient != nullptr ? &g : nullptr);
+    value += t.weight * t.term->EvaluateOrthogonal(C, gradient != nullptr ? &g : nullptr);
     if (gradient != nullptr) *gradient += t.weight * g;
   }
   return value;

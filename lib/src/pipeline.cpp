@@ -354,8 +354,48 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 
 namespace {
 
-// Algorithm 1 once, with the options as given (DetectSymmetry adds the retry).
-SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o) {
+// Step 1.1 and what step 1.2 reads: the invariant set, the heat-method distances
+// from its points, and the descriptors at them. Independent of the pairs options,
+// so the retries of DetectSymmetry share it.
+struct InvariantPoints {
+  InvariantSet set;
+  std::vector<int> points;   // set.points (cleaned numbering)
+  Eigen::MatrixXd fields;    // #V x n: distance from each point
+  Eigen::MatrixXd G;         // n x n, symmetrised, / D
+  Eigen::VectorXd agd;       // n
+  Eigen::MatrixXd hks, wks;  // n x 10, n x 100
+  double seconds = 0;        // ExtractInvariantSet alone
+};
+
+InvariantPoints ExtractInvariantPoints(const PreparedShape& ctx, const DetectOptions& o) {
+  InvariantPoints ip;
+  const double D = ctx.max_geodesic_distance;
+  const auto t = Clock::now();
+  ip.set = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
+  ip.seconds = Seconds(t);
+  ip.points = ip.set.points;
+  const std::vector<int>& pts = ip.points;
+  const int np = static_cast<int>(pts.size());
+  ip.fields = ctx.heat->DistanceMatrix(pts);
+  ip.G.resize(np, np);
+  for (int i = 0; i < np; ++i)
+    for (int j = 0; j < np; ++j)
+      ip.G(i, j) = 0.5 * (ip.fields(pts[j], i) + ip.fields(pts[i], j)) / D;
+  ip.agd.resize(np);
+  ip.hks.resize(np, ctx.hks.cols());
+  ip.wks.resize(np, ctx.wks.cols());
+  for (int i = 0; i < np; ++i) {
+    ip.agd(i) = ctx.agd.agd(pts[i]);
+    ip.hks.row(i) = ctx.hks.row(pts[i]);
+    ip.wks.row(i) = ctx.wks.row(pts[i]);
+  }
+  return ip;
+}
+
+// Algorithm 1 once from step 1.2, with the options as given (DetectSymmetry adds
+// the retry).
+SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o,
+                          const InvariantPoints& ip) {
   SymmetryResult result;
   StageClock clock(&result.timings, &o.progress);
   const auto t_total = Clock::now();
@@ -373,26 +413,15 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o) {
   solver.basis = &ctx.basis;
   const std::vector<Eigen::MatrixXd> orientation = OrientationOperators(ctx, o);
 
-  // --- 1.1 ExtractInvariantSet.
-  clock.Start();
-  InvariantSet vset = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
-  clock.End("extract_invariant_set");
+  // --- 1.1 ExtractInvariantSet (done once by the caller).
+  clock.Add("extract_invariant_set", ip.seconds);
+  InvariantSet vset = ip.set;
 
   // --- 1.2 EstablishPairs.
-  const std::vector<int> pts = vset.points;
-  const int np = static_cast<int>(pts.size());
-  const Eigen::MatrixXd dpts = heat->DistanceMatrix(pts);  // #V x np
-  Eigen::MatrixXd G(np, np);
-  for (int i = 0; i < np; ++i)
-    for (int j = 0; j < np; ++j) G(i, j) = 0.5 * (dpts(pts[j], i) + dpts(pts[i], j)) / D;
-  Eigen::VectorXd agd_p(np);
-  Eigen::MatrixXd hks_p(np, ctx.hks.cols()), wks_p(np, ctx.wks.cols());
-  for (int i = 0; i < np; ++i) {
-    agd_p(i) = ctx.agd.agd(pts[i]);
-    hks_p.row(i) = ctx.hks.row(pts[i]);
-    wks_p.row(i) = ctx.wks.row(pts[i]);
-  }
-  SymmetricPairs P1 = EstablishPairs(pts, G, agd_p, hks_p, wks_p, o.pairs);
+  const std::vector<int>& pts = ip.points;
+  const Eigen::MatrixXd& dpts = ip.fields;  // #V x np
+  const Eigen::MatrixXd& G = ip.G;
+  SymmetricPairs P1 = EstablishPairs(pts, G, ip.agd, ip.hks, ip.wks, o.pairs);
   clock.End("establish_pairs");
 
   // --- hypotheses: the paper's union first, then the best other involutions.
@@ -615,18 +644,19 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   if (o.retry_unreliable && !(o.retry_distortion_factor > 0))
     throw Error("retry_distortion_factor", "must be positive");
   const auto t_total = Clock::now();
-  SymmetryResult first = DetectOnce(ctx, o);
+  const InvariantPoints ip = ExtractInvariantPoints(ctx, o);
+  SymmetryResult first = DetectOnce(ctx, o, ip);
   if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
       o.pairs.selection != PairSelection::kLargestInvolution)
     return first;
   // The map failed its own check. The usual cause is a D_iso bound that rejected the
   // full reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run
-  // again with the bound relaxed and keep the more confident of the two maps.
+  // again from step 1.2 with the bound relaxed and keep the more confident map.
   DetectOptions relaxed = o;
   relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
   relaxed.progress = nullptr;
   const auto t_retry = Clock::now();
-  SymmetryResult second = DetectOnce(ctx, relaxed);
+  SymmetryResult second = DetectOnce(ctx, relaxed, ip);
   const double retry_seconds = Seconds(t_retry);
   if (o.progress) o.progress("retry", retry_seconds);
   const bool keep_second = second.confidence > first.confidence;

@@ -568,7 +568,7 @@ Eigen::MatrixXd SolveLeastSquares(const FunctionalMapProblem& problem, const Sol
 }
 
 Eigen::MatrixXd DefaultStart(const FunctionalMapProblem& problem, int determinant) {
-  return ProjectToOrthogonal(SolveLeastSquares(problem), determinant);
+  return ProjectToOrthogonal(RowSolve(problem.quadratic_part()), determinant);
 }
 
 Eigen::MatrixXd RefineIcp(const Eigen::MatrixXd& C, const Eigenbasis& basis,

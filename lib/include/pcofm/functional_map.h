@@ -77,6 +77,10 @@ class FunctionalMapTerm {
   // df_t/dC. Must be deterministic and thread-safe.
   virtual double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const = 0;
 
+  // Optional: for orthogonal C only (the constrained solvers' inner loop), f_t(C) and
+  // a gradient with the same Riemannian part skewpart(C^T G) as df_t/dC, if that is
+  // cheaper. The default calls Evaluate.
+  virtual double EvaluateOrthogonal(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const;
   // Optional: a term of the QuadraticForm shape adds weight * f_t to *form and returns
   // true; it is then evaluated through the folded form (and the `ls` solver can solve
   // it row by row).
@@ -139,6 +143,13 @@ class LaplacianCommutativityTerm : public FunctionalMapTerm {
 };
 
 // ||C X - Y C||^2, X, Y: dense k x k. kind "operator". Gradient 2 (E X^T - Y^T E), E = C X - Y C.
+// When X and Y vanish outside their leading m x m blocks (an operator on the first m
+// eigenfunctions, like the orientation terms), Evaluate works on the blocks of C:
+// O(m^2 k) instead of O(k^3). For orthogonal C, ||C X||^2 = ||X||^2 and
+// ||Y C||^2 = ||Y||^2, so f = ||X||^2 + ||Y||^2 - 2 <C X, Y C>, which reads only the
+// leading block C11: EvaluateOrthogonal costs O(m^3), with the gradient
+// -2 (Y C X^T + Y^T C X) (same Riemannian part; the dropped 2 C X X^T + 2 Y^T Y C
+// has none).
 class OperatorCommutativityTerm : public FunctionalMapTerm {
  public:
   // \throw pcofm::Error("X"/"Y", problem).
@@ -146,13 +157,18 @@ class OperatorCommutativityTerm : public FunctionalMapTerm {
   int size() const override { return static_cast<int>(X_.rows()); }
   std::string kind() const override { return "operator"; }
   double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override;
+  double EvaluateOrthogonal(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override;
   std::shared_ptr<ceres::CostFunction> MakeCostFunction(double* offset) const override;
   // The leading k0 x k0 blocks of X and Y (exact when X, Y keep the leading subspace,
   // e.g. when they are diagonal in the eigenbasis).
   std::shared_ptr<const FunctionalMapTerm> Truncated(int k0) const override;
+  // The leading block X and Y are confined to (k when they are dense).
+  int active_block() const { return m_; }
 
  private:
   Eigen::MatrixXd X_, Y_;
+  int m_ = 0;
+  double norms_ = 0;  // ||X||^2 + ||Y||^2
 };
 
 // A user's ceres::CostFunction r(C) (one parameter block of k^2 doubles, C row-major)

@@ -30,7 +30,10 @@
 //                       orthogonal (ZoomOut's maps are pointwise maps pushed to functions).
 //
 // Start point (constrained solvers): `start` if given, else the orthogonal projection
-// U V^T of the ls solution (U S V^T its SVD), as the authors do. A retraction never
+// U V^T of the row-separable ls solution of the terms that fold into the quadratic
+// form (U S V^T its SVD), as the authors do; other terms (operators, user terms) are
+// left to the constrained solver (an unconstrained L-BFGS for them would cost more
+// than the constrained solve). A retraction never
 // changes det(C), so the start picks the component: a reflection's C has
 // det = (-1)^(number of odd eigenfunctions), and starting from I would be stuck in
 // det = +1. options.determinant = +1 / -1 forces the component (the nearest matrix
@@ -175,7 +178,8 @@ double OrthogonalityError(const Eigen::MatrixXd& C);
 // The ls solution (see above); *iterations gets the L-BFGS iterations (0 if direct).
 Eigen::MatrixXd SolveLeastSquares(const FunctionalMapProblem& problem,
                                   const SolverOptions& options = {}, int* iterations = nullptr);
-// ProjectToOrthogonal(SolveLeastSquares(problem), determinant).
+// ProjectToOrthogonal of the row-separable ls solution of problem.quadratic_part()
+// (equal to SolveLeastSquares(problem) when every term folds), with that determinant.
 Eigen::MatrixXd DefaultStart(const FunctionalMapProblem& problem, int determinant = 0);
 // Functional-map ICP from C (k x k) in the first k columns of basis (weights used for
 // the Procrustes step; empty weights = ones). *iterations gets the iterations run.
