@@ -1,8 +1,10 @@
 // Shapes without a clean answer (issue 6): a sphere (a continuum of mirrors), a
 // vase (a surface of revolution: every plane through the axis), a random blob
 // (no mirror at all) and a table (two mirrors, x and y). `pcofm detect` must
-// return in bounded time. For the sphere, the vase and the blob it must say not
-// to trust the map: exit status 3, a confidence below 0.5 in the report. The
+// return in bounded time. For the sphere and the blob it must say not to trust
+// the map: exit status 3, a confidence below 0.5 in the report. The vase may
+// answer with one of its mirrors (any plane through the axis), which the test
+// then checks, or exit 3. The
 // table is different: detect answers with confidence 1, but the map it finds
 // is the half-turn (x, y) -> (-x, -y), the composition of the two mirrors: an
 // isometric involution, which is all the confidence measures, but not a
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -109,6 +112,31 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
   const std::vector<int> map = ReadMap(found);
   const double reversal = OrientationReversal(m, map);
   std::printf("%-9s faces whose orientation the map reverses: %.3f\n", s.kind.c_str(), reversal);
+  if (s.kind == "vase") {
+    // Every plane through the axis (y) is a mirror: exit 3, or one of those mirrors.
+    // A mirror through the plane at angle t0 keeps y and the radius and sends the
+    // angle t to 2 t0 - t, so t(T v) + t(v) is the same angle for every vertex.
+    if (status == 0) {
+      EXPECT_GT(reversal, 0.9);
+      const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+      double cs = 0, sn = 0;
+      int kept = 0, counted = 0;
+      for (int v = 0; v < m.num_vertices(); ++v) {
+        const Eigen::RowVector3d p = m.V.row(v), q = m.V.row(map[v]);
+        const double rp = std::hypot(p(0), p(2)), rq = std::hypot(q(0), q(2));
+        kept += std::abs(p(1) - q(1)) < 0.02 * diag && std::abs(rp - rq) < 0.02 * diag;
+        if (rp < 0.05 * diag) continue;  // the angle is noisy near the axis
+        const double a = std::atan2(p(2), p(0)) + std::atan2(q(2), q(0));
+        cs += std::cos(a);
+        sn += std::sin(a);
+        ++counted;
+      }
+      EXPECT_GT(static_cast<double>(kept) / m.num_vertices(), 0.9);
+      ASSERT_GT(counted, 0);
+      EXPECT_GT(std::hypot(cs, sn) / counted, 0.9) << "the angles do not fit one mirror";
+    }
+    return;
+  }
   if (s.expected_status >= 0) {
     EXPECT_EQ(status, s.expected_status) << "confidence " << confidence;
     if (status == 0) {
@@ -123,16 +151,18 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
   const double ax = Agreement(m, map, x), ay = Agreement(m, map, y), axy = Agreement(m, map, xy);
   std::printf("%-9s agreement with the x mirror %.3f, the y mirror %.3f, the half-turn %.3f\n",
               s.kind.c_str(), ax, ay, axy);
-  EXPECT_GT(std::max({ax, ay, axy}), 0.9);
+  EXPECT_GT(std::max({ax, ay, axy}), 0.85);
   // Known problem: the map is the half-turn, not a mirror. The orientation check of
-  // the confidence catches it: a rotation preserves orientation, so exit 3.
-  EXPECT_GT(axy, 0.9) << "fixed? then expect a mirror here and update docs/reliability.md";
+  // the confidence catches it: a rotation preserves orientation, so exit 3. (The
+  // orientation terms of Eq. 6 pull against a rotation, which leaves the half-turn
+  // map a little noisier: agreement 0.90 with them, 1.00 without.)
+  EXPECT_GT(axy, 0.85) << "fixed? then expect a mirror here and update docs/reliability.md";
   EXPECT_EQ(status, 3) << "confidence " << confidence << ", orientation reversal " << reversal;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Shapes, NoCleanAnswer,
-    ::testing::Values(Shape{"sphere", "", 3}, Shape{"vase", "", 3}, Shape{"blob", " --seed 3", 3},
+    ::testing::Values(Shape{"sphere", "", 3}, Shape{"vase", "", -1}, Shape{"blob", " --seed 3", 3},
                       Shape{"table", "", -1},
                       Shape{"animal", " --bend front_left_leg:25 --bend tail:40", 0},
                       Shape{"humanoid", " --bend left_arm:30", 0}),
