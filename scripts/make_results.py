@@ -218,7 +218,8 @@ def main():
       "reference.\n")
     w("Methods: **ours** is pcofm's default pipeline (docs/pipeline.md); **paper** is "
       "Algorithm 1 as published, run by pcofm (`pairs.selection=union`, no ZoomOut, no "
-      "per-pair WKS check, no part-restricted conversion, solver run to convergence, "
+      "per-pair WKS check, no part-restricted conversion, no orientation terms, no retry, "
+      "solver run to convergence, "
       "everything else shared); "
       "**ls** / **ir** are the paper's section 5.1 baselines (least squares of Eq. 3 + 4, "
       "and LS followed by 20 functional-map ICP iterations on 2,000 sampled vertices) with the "
@@ -323,17 +324,19 @@ def main():
         f = failures(res, "ours")
         w(f"- {label}: " + ("none below 75%." if not f else "; ".join(f) + "."))
     w("")
-    w("The causes, and an option that addresses the main one, are discussed in "
+    w("The causes, and what addresses them, are discussed in "
       "[docs/pipeline.md](pipeline.md#where-it-fails-and-why).\n")
     w("## Reproducing\n")
     w("```")
     w("B=build/bin/pcofm")
     w("/usr/bin/time -v $B bench --dataset tosca --gt u --methods "
       + ",".join(tu["methods"]) + " --jobs 2 --out R/tosca-u 2> R/tosca-u.log")
-    w("/usr/bin/time -v $B bench --dataset tosca --gt kim --methods ours --jobs 2 "
-      "--out R/tosca-kim 2> R/tosca-kim.log")
-    w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods ours --jobs 2 "
-      "--out R/scape-kim 2> R/scape-kim.log")
+    if tk:
+        w("/usr/bin/time -v $B bench --dataset tosca --gt kim --methods "
+          + ",".join(tk["methods"]) + " --jobs 2 --out R/tosca-kim 2> R/tosca-kim.log")
+    if sk:
+        w("/usr/bin/time -v $B bench --dataset scape --gt kim --methods "
+          + ",".join(sk["methods"]) + " --jobs 2 --out R/scape-kim 2> R/scape-kim.log")
     w("/usr/bin/python3 scripts/make_results.py --tosca-u R/tosca-u --tosca-kim R/tosca-kim "
       "--scape-kim R/scape-kim --data-dir DATA")
     w("```")
