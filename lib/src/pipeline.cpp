@@ -364,7 +364,8 @@ struct InvariantPoints {
   Eigen::MatrixXd G;         // n x n, symmetrised, / D
   Eigen::VectorXd agd;       // n
   Eigen::MatrixXd hks, wks;  // n x 10, n x 100
-  double seconds = 0;        // ExtractInvariantSet alone
+  double seconds = 0;        // ExtractInvariantSet
+  double field_seconds = 0;  // the distance fields and descriptor rows (part of step 1.2)
 };
 
 InvariantPoints ExtractInvariantPoints(const PreparedShape& ctx, const DetectOptions& o) {
@@ -374,6 +375,7 @@ InvariantPoints ExtractInvariantPoints(const PreparedShape& ctx, const DetectOpt
   ip.set = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
   ip.seconds = Seconds(t);
   ip.points = ip.set.points;
+  const auto t_fields = Clock::now();
   const std::vector<int>& pts = ip.points;
   const int np = static_cast<int>(pts.size());
   ip.fields = ctx.heat->DistanceMatrix(pts);
@@ -389,6 +391,7 @@ InvariantPoints ExtractInvariantPoints(const PreparedShape& ctx, const DetectOpt
     ip.hks.row(i) = ctx.hks.row(pts[i]);
     ip.wks.row(i) = ctx.wks.row(pts[i]);
   }
+  ip.field_seconds = Seconds(t_fields);
   return ip;
 }
 
@@ -408,10 +411,13 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o,
   const double D = ctx.max_geodesic_distance;
   result.max_geodesic_distance = D / ctx.scale;
   const int k = ctx.basis.k();
-  const ConstraintColumns descriptors = DescriptorColumns(ctx);
   SolverOptions solver = o.solver;
   solver.basis = &ctx.basis;
+  // The terms of Eq. 6 every hypothesis shares: HKS/WKS columns, orientation operators.
+  clock.Start();
+  const ConstraintColumns descriptors = DescriptorColumns(ctx);
   const std::vector<Eigen::MatrixXd> orientation = OrientationOperators(ctx, o);
+  clock.End("shared_terms");
 
   // --- 1.1 ExtractInvariantSet (done once by the caller).
   clock.Add("extract_invariant_set", ip.seconds);
@@ -421,8 +427,9 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o,
   const std::vector<int>& pts = ip.points;
   const Eigen::MatrixXd& dpts = ip.fields;  // #V x np
   const Eigen::MatrixXd& G = ip.G;
+  const auto t_pairs = Clock::now();
   SymmetricPairs P1 = EstablishPairs(pts, G, ip.agd, ip.hks, ip.wks, o.pairs);
-  clock.End("establish_pairs");
+  clock.Add("establish_pairs", ip.field_seconds + Seconds(t_pairs));
 
   // --- hypotheses: the paper's union first, then the best other involutions.
   std::vector<std::vector<int>> involutions;

@@ -179,7 +179,8 @@ double OrthogonalityError(const Eigen::MatrixXd& C);
 Eigen::MatrixXd SolveLeastSquares(const FunctionalMapProblem& problem,
                                   const SolverOptions& options = {}, int* iterations = nullptr);
 // ProjectToOrthogonal of the row-separable ls solution of problem.quadratic_part()
-// (equal to SolveLeastSquares(problem) when every term folds), with that determinant.
+// (equal to SolveLeastSquares(problem) when every term folds; the projection of 0
+// when none does), with that determinant.
 Eigen::MatrixXd DefaultStart(const FunctionalMapProblem& problem, int determinant = 0);
 // Functional-map ICP from C (k x k) in the first k columns of basis (weights used for
 // the Procrustes step; empty weights = ones). *iterations gets the iterations run.
