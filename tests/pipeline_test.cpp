@@ -196,13 +196,20 @@ TEST(DetectSymmetry, PaperConfigurationAlsoWorks) {
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.05), 0.9);
 }
 
+// The mirror of the generated shape in the prepared shape's (cleaned) numbering.
+std::vector<int> TruthInWorkNumbering(const Fixture& f) {
+  const PreparedShape& p = f.prepared;
+  std::vector<int> truth(p.V.rows());
+  for (size_t v = 0; v < truth.size(); ++v)
+    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  return truth;
+}
+
 TEST(ConvertMap, RecoversTheTruthFromItsFunctionalMap) {
   const Fixture& f = Animal();
   const PreparedShape& p = f.prepared;
   const int n = static_cast<int>(p.V.rows());
-  std::vector<int> truth(n);
-  for (int v = 0; v < n; ++v)
-    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  const std::vector<int> truth = TruthInWorkNumbering(f);
   const int k = 40;
   const Eigen::MatrixXd C = PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, k);
   const std::vector<int> fast = ConvertMap(C, p.basis, p.F, {});
@@ -230,9 +237,7 @@ TEST(OrientationOperator, AnticommutesWithTheReflectionsMap) {
   const Fixture& f = Animal();
   const PreparedShape& p = f.prepared;
   const int n = static_cast<int>(p.V.rows());
-  std::vector<int> truth(n);
-  for (int v = 0; v < n; ++v)
-    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  const std::vector<int> truth = TruthInWorkNumbering(f);
   const int k = 20;
   const Eigen::MatrixXd C = PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, k);
   for (const Eigen::VectorXd& fn : {Eigen::VectorXd(p.agd.agd), Eigen::VectorXd(p.hks.col(5))}) {
@@ -254,9 +259,7 @@ TEST(SampledZoomOut, UpsamplesATruncatedTrueMap) {
   const Fixture& f = Animal();
   const PreparedShape& p = f.prepared;
   const int n = static_cast<int>(p.V.rows());
-  std::vector<int> truth(n);
-  for (int v = 0; v < n; ++v)
-    truth[v] = p.cleaned.old_to_new[f.shape.symmetry[p.cleaned.new_to_old[v]]];
+  const std::vector<int> truth = TruthInWorkNumbering(f);
   const Eigen::MatrixXd C60 =
       PointwiseToFunctional(truth, p.basis.eigenvectors, p.basis.weights, 60);
   SampledZoomOutOptions zo;
