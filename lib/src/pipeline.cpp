@@ -354,51 +354,57 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 
 namespace {
 
-// Step 1.1 and what step 1.2 reads: the invariant set, the heat-method distances
-// from its points, and the descriptors at them. Independent of the pairs options,
-// so the retries of DetectSymmetry share it.
-struct InvariantPoints {
-  InvariantSet set;
-  std::vector<int> points;   // set.points (cleaned numbering)
-  Eigen::MatrixXd fields;    // #V x n: distance from each point
+// What every run of Algorithm 1 on a shape shares, independent of the pairs
+// options, so the retry of DetectSymmetry reuses it: the Eq. 6 terms of every
+// hypothesis (HKS/WKS columns, orientation operators), step 1.1 and what step 1.2
+// reads (the heat-method distances from the invariant set's points and the
+// descriptors at them).
+struct SharedWork {
+  ConstraintColumns descriptors;
+  std::vector<Eigen::MatrixXd> orientation;
+  InvariantSet set;          // cleaned numbering
+  Eigen::MatrixXd fields;    // #V x n: distance from each point of set.points
   Eigen::MatrixXd G;         // n x n, symmetrised, / D
   Eigen::VectorXd agd;       // n
   Eigen::MatrixXd hks, wks;  // n x 10, n x 100
-  double seconds = 0;        // ExtractInvariantSet
+  double term_seconds = 0;   // descriptors and orientation
+  double set_seconds = 0;    // ExtractInvariantSet
   double field_seconds = 0;  // the distance fields and descriptor rows (part of step 1.2)
 };
 
-InvariantPoints ExtractInvariantPoints(const PreparedShape& ctx, const DetectOptions& o) {
-  InvariantPoints ip;
+SharedWork ComputeSharedWork(const PreparedShape& ctx, const DetectOptions& o) {
+  SharedWork sw;
   const double D = ctx.max_geodesic_distance;
-  const auto t = Clock::now();
-  ip.set = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
-  ip.seconds = Seconds(t);
-  ip.points = ip.set.points;
+  auto t = Clock::now();
+  sw.descriptors = DescriptorColumns(ctx);
+  sw.orientation = OrientationOperators(ctx, o);
+  sw.term_seconds = Seconds(t);
+  t = Clock::now();
+  sw.set = ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
+  sw.set_seconds = Seconds(t);
   const auto t_fields = Clock::now();
-  const std::vector<int>& pts = ip.points;
+  const std::vector<int>& pts = sw.set.points;
   const int np = static_cast<int>(pts.size());
-  ip.fields = ctx.heat->DistanceMatrix(pts);
-  ip.G.resize(np, np);
+  sw.fields = ctx.heat->DistanceMatrix(pts);
+  sw.G.resize(np, np);
   for (int i = 0; i < np; ++i)
     for (int j = 0; j < np; ++j)
-      ip.G(i, j) = 0.5 * (ip.fields(pts[j], i) + ip.fields(pts[i], j)) / D;
-  ip.agd.resize(np);
-  ip.hks.resize(np, ctx.hks.cols());
-  ip.wks.resize(np, ctx.wks.cols());
+      sw.G(i, j) = 0.5 * (sw.fields(pts[j], i) + sw.fields(pts[i], j)) / D;
+  sw.agd.resize(np);
+  sw.hks.resize(np, ctx.hks.cols());
+  sw.wks.resize(np, ctx.wks.cols());
   for (int i = 0; i < np; ++i) {
-    ip.agd(i) = ctx.agd.agd(pts[i]);
-    ip.hks.row(i) = ctx.hks.row(pts[i]);
-    ip.wks.row(i) = ctx.wks.row(pts[i]);
+    sw.agd(i) = ctx.agd.agd(pts[i]);
+    sw.hks.row(i) = ctx.hks.row(pts[i]);
+    sw.wks.row(i) = ctx.wks.row(pts[i]);
   }
-  ip.field_seconds = Seconds(t_fields);
-  return ip;
+  sw.field_seconds = Seconds(t_fields);
+  return sw;
 }
 
 // Algorithm 1 once from step 1.2, with the options as given (DetectSymmetry adds
 // the retry).
-SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o,
-                          const InvariantPoints& ip) {
+SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o, const SharedWork& sw) {
   SymmetryResult result;
   StageClock clock(&result.timings, &o.progress);
   const auto t_total = Clock::now();
@@ -413,23 +419,21 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o,
   const int k = ctx.basis.k();
   SolverOptions solver = o.solver;
   solver.basis = &ctx.basis;
-  // The terms of Eq. 6 every hypothesis shares: HKS/WKS columns, orientation operators.
-  clock.Start();
-  const ConstraintColumns descriptors = DescriptorColumns(ctx);
-  const std::vector<Eigen::MatrixXd> orientation = OrientationOperators(ctx, o);
-  clock.End("shared_terms");
-
-  // --- 1.1 ExtractInvariantSet (done once by the caller).
-  clock.Add("extract_invariant_set", ip.seconds);
-  InvariantSet vset = ip.set;
+  // The shared terms and step 1.1 were computed once by the caller.
+  const ConstraintColumns& descriptors = sw.descriptors;
+  const std::vector<Eigen::MatrixXd>& orientation = sw.orientation;
+  clock.Add("shared_terms", sw.term_seconds);
+  // --- 1.1 ExtractInvariantSet.
+  clock.Add("extract_invariant_set", sw.set_seconds);
+  InvariantSet vset = sw.set;
 
   // --- 1.2 EstablishPairs.
-  const std::vector<int>& pts = ip.points;
-  const Eigen::MatrixXd& dpts = ip.fields;  // #V x np
-  const Eigen::MatrixXd& G = ip.G;
+  const std::vector<int>& pts = sw.set.points;
+  const Eigen::MatrixXd& dpts = sw.fields;  // #V x np
+  const Eigen::MatrixXd& G = sw.G;
   const auto t_pairs = Clock::now();
-  SymmetricPairs P1 = EstablishPairs(pts, G, ip.agd, ip.hks, ip.wks, o.pairs);
-  clock.Add("establish_pairs", ip.field_seconds + Seconds(t_pairs));
+  SymmetricPairs P1 = EstablishPairs(pts, G, sw.agd, sw.hks, sw.wks, o.pairs);
+  clock.Add("establish_pairs", sw.field_seconds + Seconds(t_pairs));
 
   // --- hypotheses: the paper's union first, then the best other involutions.
   std::vector<std::vector<int>> involutions;
@@ -651,8 +655,8 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   if (o.retry_unreliable && !(o.retry_distortion_factor > 0))
     throw Error("retry_distortion_factor", "must be positive");
   const auto t_total = Clock::now();
-  const InvariantPoints ip = ExtractInvariantPoints(ctx, o);
-  SymmetryResult first = DetectOnce(ctx, o, ip);
+  const SharedWork sw = ComputeSharedWork(ctx, o);
+  SymmetryResult first = DetectOnce(ctx, o, sw);
   if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
       o.pairs.selection != PairSelection::kLargestInvolution)
     return first;
@@ -663,7 +667,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
   relaxed.progress = nullptr;
   const auto t_retry = Clock::now();
-  SymmetryResult second = DetectOnce(ctx, relaxed, ip);
+  SymmetryResult second = DetectOnce(ctx, relaxed, sw);
   const double retry_seconds = Seconds(t_retry);
   if (o.progress) o.progress("retry", retry_seconds);
   const bool keep_second = second.confidence > first.confidence;
