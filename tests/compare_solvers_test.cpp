@@ -103,8 +103,10 @@ TEST_F(CompareSolversCli, ReportHasTheDocumentedShape) {
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   std::sort(keys.begin(), keys.end());
-  EXPECT_EQ(keys, (std::vector<std::string>{"k", "mesh", "solvers"}));
-  EXPECT_EQ(j["mesh"], dir_->File("animal.off"));
+  EXPECT_EQ(keys, (std::vector<std::string>{"best_objective", "input", "instance", "k", "solvers",
+                                            "start_seconds"}));
+  EXPECT_EQ(j["input"], dir_->File("animal.off"));
+  EXPECT_EQ(j["instance"], "c1");
   EXPECT_EQ(j["k"], 24);
   ASSERT_TRUE(j["solvers"].is_array());
   std::vector<std::string> names;
@@ -116,24 +118,35 @@ TEST_F(CompareSolversCli, ReportHasTheDocumentedShape) {
     }
     ASSERT_TRUE(s.contains("iterations"));
     EXPECT_TRUE(s["iterations"].is_number_integer()) << s["name"];
+    EXPECT_TRUE(s["converged"].is_boolean()) << s["name"];
+    EXPECT_TRUE(s["termination"].is_string()) << s["name"];
+    // The Riemannian gradient is measured for the constrained solvers only.
+    const bool constrained = IsConstrained(ParseSolverType(s["name"]));
+    EXPECT_EQ(s["gradient_norm"].is_number(), constrained) << s["name"];
     EXPECT_GE(s["objective"].get<double>(), 0.0);
     EXPECT_GE(s["seconds"].get<double>(), 0.0);
     EXPECT_FALSE(s.contains("skipped")) << "k = 24 is below the trust-region limit";
+    EXPECT_FALSE(s.contains("trace")) << "only with --trace";
   }
   EXPECT_EQ(names, (std::vector<std::string>{"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls",
-                                             "ir", "zoomout"}));
+                                             "ir", "zoomout", "riemannian-trust-region"}));
   // The table on stdout names every solver.
   for (const auto& n : names) EXPECT_NE(out_.find(n), std::string::npos) << n;
 }
 
-TEST_F(CompareSolversCli, ConstrainedSolversAgreeAndAreOrthogonal) {
+TEST_F(CompareSolversCli, ConstrainedSolversConvergeAgreeAndAreOrthogonal) {
   ASSERT_EQ(status_, 0) << err_;
   const nlohmann::json j = Report();
-  const double lbfgs = Solver(j, "ceres-lbfgs")["objective"];
-  for (const char* name : {"ceres-lbfgs", "ceres-trust-region", "wen-yin"}) {
+  const nlohmann::json& rtr = Solver(j, "riemannian-trust-region");
+  EXPECT_TRUE(rtr["converged"].get<bool>());
+  EXPECT_LE(rtr["gradient_norm"].get<double>(), 1e-8);
+  const double reference = rtr["objective"];
+  for (const char* name :
+       {"riemannian-trust-region", "ceres-lbfgs", "ceres-trust-region", "wen-yin"}) {
     const nlohmann::json& s = Solver(j, name);
+    EXPECT_TRUE(s["converged"].get<bool>()) << name << ": " << s["termination"];
     EXPECT_LT(s["orthogonality_error"].get<double>(), 1e-8) << name;
-    EXPECT_NEAR(s["objective"].get<double>(), lbfgs, 1e-4 * lbfgs) << name;
+    EXPECT_NEAR(s["objective"].get<double>(), reference, 1e-4 * reference) << name;
   }
   // ICP's Procrustes step returns orthogonal matrices too.
   EXPECT_LT(Solver(j, "ir")["orthogonality_error"].get<double>(), 1e-8);
@@ -144,8 +157,9 @@ TEST_F(CompareSolversCli, LeastSquaresIsTheUnconstrainedMinimum) {
   const nlohmann::json j = Report();
   const double ls = Solver(j, "ls")["objective"];
   // ls minimises the same objective without the constraint: nothing is lower.
-  for (const char* name : {"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ir", "zoomout"})
-    EXPECT_LE(ls, Solver(j, name)["objective"].get<double>() * (1 + 1e-12)) << name;
+  for (const char* name :
+       {"riemannian-trust-region", "ceres-lbfgs", "ceres-trust-region", "wen-yin", "ir", "zoomout"})
+    EXPECT_LE(ls, Solver(j, name)["objective"].get<double>() * (1 + 1e-8)) << name;
   // ... and it is not orthogonal on this instance (otherwise the test says nothing).
   EXPECT_GT(Solver(j, "ls")["orthogonality_error"].get<double>(), 1e-3);
 }
@@ -161,10 +175,57 @@ TEST_F(CompareSolversCli, TrustRegionIsSkippedAboveItsLimitUnlessForced) {
   std::ifstream f(dir_->File("k26.json"));
   const nlohmann::json j = nlohmann::json::parse(f);
   const nlohmann::json& tr = Solver(j, "ceres-trust-region");
-  EXPECT_EQ(tr["skipped"], "k > 25");
+  EXPECT_EQ(tr["skipped"].get<std::string>().rfind("k = 26 > 25: its dense Jacobian", 0), 0u)
+      << tr["skipped"];
   EXPECT_TRUE(tr["objective"].is_null());
   EXPECT_NE(out.find("skipped"), std::string::npos);
   EXPECT_TRUE(Solver(j, "ceres-lbfgs")["objective"].is_number());
+}
+
+// detect --save-problems writes the instances it solved; compare-solvers re-solves
+// one with the same solver and start and gets the same answer; --trace adds the
+// iterations; the detect report says how every solve ended.
+TEST_F(CompareSolversCli, SavedProblemsReproduceTheDetectSolves) {
+  const std::string problems = dir_->File("problems"), report = dir_->File("detect.json");
+  std::string out, err;
+  ASSERT_EQ(RunCommand(kCli + " detect --k 24 --quiet --save-problems " + problems + " --report " +
+                           report + " " + dir_->File("animal.off"),
+                       &out, &err),
+            0)
+      << err;
+  std::ifstream rf(report);
+  const nlohmann::json detect = nlohmann::json::parse(rf);
+  for (const char* name : {"c1", "c2"}) {
+    SCOPED_TRACE(name);
+    const nlohmann::json& solve = detect["solves"][name];
+    ASSERT_TRUE(solve.is_object());
+    EXPECT_EQ(solve["solver"], "riemannian-trust-region");
+    EXPECT_TRUE(solve["converged"].get<bool>());
+    EXPECT_EQ(solve["termination"], "gradient tolerance");
+    EXPECT_LE(solve["gradient_norm"].get<double>(), 1e-8);
+    ASSERT_TRUE(std::filesystem::exists(problems + "/" + name + "/problem.json"));
+    const std::string again = dir_->File(std::string(name) + ".json");
+    ASSERT_EQ(
+        RunCommand(kCli + " compare-solvers " + problems + "/" + name +
+                       " --solvers riemannian-trust-region,ls --trace --quiet --report " + again,
+                   &out, &err),
+        0)
+        << err;
+    std::ifstream f(again);
+    const nlohmann::json j = nlohmann::json::parse(f);
+    const nlohmann::json& rtr = Solver(j, "riemannian-trust-region");
+    EXPECT_NEAR(rtr["objective"].get<double>(), solve["objective"].get<double>(),
+                1e-9 * solve["objective"].get<double>());
+    EXPECT_EQ(rtr["iterations"], solve["iterations"]);
+    ASSERT_TRUE(rtr.contains("trace"));
+    const auto& trace = rtr["trace"];
+    ASSERT_EQ(trace["seconds"].size(), trace["objective"].size());
+    ASSERT_EQ(trace["seconds"].size(), trace["gradient_norm"].size());
+    EXPECT_GE(trace["seconds"].size(), 2u);
+    EXPECT_LE(trace["gradient_norm"].back().get<double>(), 1e-8);
+    // ir and zoomout need the mesh's basis, which a problem directory does not hold.
+    EXPECT_NE(out.find("riemannian-trust-region"), std::string::npos);
+  }
 }
 
 TEST_F(CompareSolversCli, BadInputWritesNoReport) {

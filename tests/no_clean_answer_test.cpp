@@ -5,14 +5,11 @@
 // the map: exit status 3, a confidence below 0.5 in the report. The vase may
 // answer with one of its mirrors (any plane through the axis), which the test
 // then checks, or exit 3. The
-// table is different: detect answers with confidence 1, but the map it finds
-// is the half-turn (x, y) -> (-x, -y), the composition of the two mirrors: an
-// isometric involution, which is all the confidence measures, but not a
-// reflection. The test pins that down (which isometry, and the fraction of
-// faces whose orientation the map reverses: ~1 for a reflection, ~0 for a
-// rotation), so a fix shows up here; see docs/reliability.md. The mirror-built animal and humanoid,
-// slightly bent, must still be found (exit 0). docs/reliability.md lists the
-// confidences measured.
+// table (two mirrors) must exit 3 or answer with one of its mirrors (checked
+// against both, with the fraction of faces whose orientation the map reverses:
+// ~1 for a reflection, ~0 for a rotation); see docs/reliability.md. The mirror-built animal and
+// humanoid, slightly bent, must still be found (exit 0). docs/reliability.md lists the confidences
+// measured.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -151,13 +148,18 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
   const double ax = Agreement(m, map, x), ay = Agreement(m, map, y), axy = Agreement(m, map, xy);
   std::printf("%-9s agreement with the x mirror %.3f, the y mirror %.3f, the half-turn %.3f\n",
               s.kind.c_str(), ax, ay, axy);
-  EXPECT_GT(std::max({ax, ay, axy}), 0.85);
-  // Known problem: the map is the half-turn, not a mirror. The orientation check of
-  // the confidence catches it: a rotation preserves orientation, so exit 3. (The
-  // orientation terms of Eq. 6 pull against a rotation, which leaves the half-turn
-  // map a little noisier: agreement 0.90 with them, 1.00 without.)
-  EXPECT_GT(axy, 0.85) << "fixed? then expect a mirror here and update docs/reliability.md";
-  EXPECT_EQ(status, 3) << "confidence " << confidence << ", orientation reversal " << reversal;
+  // Two mirrors: the pairs of P1 may come from both, and then no single reflection
+  // satisfies Eq. 6's constraints. Detect must then say so (exit 3); a map it trusts
+  // must be one of the two mirrors. (With ceres-lbfgs stopped at 300 iterations the map
+  // was the half-turn, the composition of the two mirrors, orientation-preserving; the
+  // converged trust region ends in a lower minimum of C1 whose map reverses
+  // orientation but is no involution. Both exit 3; docs/reliability.md.)
+  if (status == 0) {
+    EXPECT_GT(std::max(ax, ay), 0.85) << "a trusted map must be a mirror";
+    EXPECT_GT(reversal, 0.9);
+  } else {
+    EXPECT_LT(confidence, 0.5);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

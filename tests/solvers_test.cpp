@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <random>
 
@@ -61,12 +62,14 @@ KnownOptimum MakeKnownOptimum(int k, int det, std::mt19937& rng) {
   return out;
 }
 
-const SolverType kConstrained[] = {SolverType::kCeresLbfgs, SolverType::kCeresTrustRegion,
-                                   SolverType::kWenYin};
+const SolverType kConstrained[] = {SolverType::kRiemannianTrustRegion, SolverType::kCeresLbfgs,
+                                   SolverType::kCeresTrustRegion, SolverType::kWenYin};
 
 TEST(Solvers, NamesRoundTrip) {
   for (SolverType t : AllSolverTypes()) EXPECT_EQ(ParseSolverType(SolverName(t)), t);
-  EXPECT_EQ(AllSolverTypes().size(), 6u);
+  EXPECT_EQ(AllSolverTypes().size(), 7u);
+  EXPECT_TRUE(IsConstrained(SolverType::kRiemannianTrustRegion));
+  EXPECT_FALSE(IsConstrained(SolverType::kLeastSquares));
   EXPECT_THROW(ParseSolverType("newton"), Error);
 }
 
@@ -91,6 +94,10 @@ TEST(Solvers, ConstrainedSolversRecoverAKnownOptimumInBothComponents) {
       EXPECT_LT(r.objective, 1e-10);
       EXPECT_GT(r.iterations, 0);
       EXPECT_GE(r.seconds, 0.0);
+      // Ceres's own parameter tolerance may stop L-BFGS a little earlier.
+      EXPECT_LE(r.gradient_norm, type == SolverType::kRiemannianTrustRegion ? 1e-10 : 1e-6)
+          << r.termination;
+      EXPECT_GT(r.initial_gradient_norm, 0.0);
       ASSERT_EQ(r.breakdown.size(), 2u);
       EXPECT_NEAR(r.breakdown[0].weighted + r.breakdown[1].weighted, r.objective, 1e-10);
     }
@@ -101,7 +108,8 @@ TEST(Solvers, ExponentialRetractionAlsoConverges) {
   std::mt19937 rng(11);
   const KnownOptimum inst = MakeKnownOptimum(9, -1, rng);
   const Eigen::MatrixXd start = Perturb(inst.C_star, 0.8, rng);
-  for (SolverType type : {SolverType::kCeresLbfgs, SolverType::kWenYin}) {
+  for (SolverType type :
+       {SolverType::kRiemannianTrustRegion, SolverType::kCeresLbfgs, SolverType::kWenYin}) {
     SolverOptions options;
     options.solver = type;
     options.retraction = OrthogonalGroupManifold::Retraction::kExponential;
@@ -176,6 +184,8 @@ TEST(Solvers, LeastSquaresIsStationary) {
   p.Evaluate(direct.C, &G);
   EXPECT_LT(G.norm(), 1e-9 * (1.0 + p.quadratic_part().L.norm()));
   EXPECT_EQ(direct.termination, "direct solve");
+  EXPECT_EQ(direct.termination_type, Termination::kDirectSolve);
+  EXPECT_TRUE(std::isnan(direct.gradient_norm));  // C is not on O(k)
   EXPECT_EQ(direct.iterations, 0);
   // With a term that does not fold, ls falls back to unconstrained L-BFGS.
   const Eigen::MatrixXd X = Gaussian(k, k, rng);
@@ -292,6 +302,182 @@ TEST(Solvers, IcpAndZoomOutRecoverAnExactSymmetry) {
     const SolverResult r = OptimizeMap(p, options);
     EXPECT_LT((r.C - s.C).norm(), 1e-8) << SolverName(type) << " " << r.termination;
     EXPECT_LT(r.objective, 1e-12);
+  }
+}
+
+// The pipeline's mix at a size where first-order methods need thousands of
+// iterations: smooth descriptors (coefficients decaying with frequency), few region
+// columns, a spectrum with close eigenvalues, two block-confined orientation terms.
+FunctionalMapProblem MakeIllConditionedProblem(int k, std::mt19937& rng) {
+  const Eigen::MatrixXd C = RandomOrthogonal(k, -1, rng);
+  Eigen::MatrixXd A = Gaussian(k, 40, rng);
+  for (int i = 0; i < k; ++i) A.row(i) *= std::exp(-0.15 * i);
+  FunctionalMapProblem p(k);
+  p.AddDescriptorTerm("descriptors", A, C * A + 0.01 * Gaussian(k, 40, rng));
+  p.AddRegionTerm("regions", Gaussian(k, 6, rng), Gaussian(k, 6, rng), 0.3);
+  Eigen::VectorXd lambda(k);
+  for (int i = 0; i < k; ++i) lambda(i) = std::sqrt(double(i)) / std::sqrt(double(k));
+  p.AddLaplacianCommutativity("laplacian", lambda, 0.1);
+  const int m = k / 3;
+  for (int t = 0; t < 2; ++t) {
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(k, k);
+    X.topLeftCorner(m, m) = 0.1 * Gaussian(m, m, rng);
+    p.AddOperatorCommutativity("orientation_" + std::to_string(t), X, -X, 1.0);
+  }
+  return p;
+}
+
+TEST(RiemannianTrustRegion, ConvergesToTheToleranceInFewIterationsAndReportsIt) {
+  std::mt19937 rng(20);
+  const FunctionalMapProblem p = MakeIllConditionedProblem(40, rng);
+  SolverOptions options;
+  options.solver = SolverType::kRiemannianTrustRegion;
+  options.trace = true;
+  const SolverResult r = OptimizeMap(p, options);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_EQ(r.termination_type, Termination::kGradientTolerance);
+  EXPECT_LE(r.gradient_norm, options.gradient_tolerance);
+  EXPECT_LT(r.iterations, 60);  // second order: tens of outer iterations, not thousands
+  EXPECT_GT(r.inner_iterations, 0);
+  EXPECT_GE(r.hessian_products, r.inner_iterations);
+  // The reported gradient is the real one at C.
+  Eigen::MatrixXd G;
+  p.EvaluateOrthogonal(r.C, &G);
+  const Eigen::MatrixXd M = r.C.transpose() * G;
+  EXPECT_NEAR(0.5 * (M - M.transpose()).norm() / r.initial_gradient_norm, r.gradient_norm,
+              1e-3 * r.gradient_norm + 1e-14);
+  // The trace: one point per accepted step plus the start, f never increasing.
+  ASSERT_GE(r.trace.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.trace.front().gradient_norm, 1.0);
+  for (size_t i = 1; i < r.trace.size(); ++i) {
+    EXPECT_LE(r.trace[i].objective,
+              r.trace[i - 1].objective + 1e-12 * std::abs(r.trace[0].objective));
+    EXPECT_GE(r.trace[i].seconds, r.trace[i - 1].seconds);
+  }
+  EXPECT_NEAR(r.trace.back().gradient_norm, r.gradient_norm, 1e-15);
+}
+
+TEST(RiemannianTrustRegion, AgreesWithTheFirstOrderSolversRunToConvergence) {
+  std::mt19937 rng(21);
+  const FunctionalMapProblem p = MakeIllConditionedProblem(24, rng);
+  const Eigen::MatrixXd start = DefaultStart(p);
+  std::vector<SolverResult> results;
+  for (SolverType type :
+       {SolverType::kRiemannianTrustRegion, SolverType::kCeresLbfgs, SolverType::kWenYin}) {
+    SolverOptions options;
+    options.solver = type;
+    options.max_iterations = 100000;
+    options.function_tolerance = 0;
+    options.parameter_tolerance = 0;
+    options.gradient_tolerance = 1e-9;
+    results.push_back(OptimizeMap(p, options, start));
+    EXPECT_TRUE(results.back().converged) << SolverName(type) << " " << results.back().termination;
+  }
+  for (const auto& r : results) {
+    EXPECT_NEAR(r.objective, results[0].objective, 1e-9 * std::abs(results[0].objective))
+        << r.solver;
+    EXPECT_LT((r.C - results[0].C).norm(), 1e-5) << r.solver;
+  }
+  EXPECT_LT(results[0].iterations * 10, results[1].iterations) << "RTR vs L-BFGS iterations";
+}
+
+TEST(RiemannianTrustRegion, PreconditionerSavesInnerIterations) {
+  std::mt19937 rng(22);
+  const FunctionalMapProblem p = MakeIllConditionedProblem(40, rng);
+  SolverOptions options;
+  options.solver = SolverType::kRiemannianTrustRegion;
+  options.trust_region.preconditioner = Preconditioner::kNone;
+  const SolverResult plain = OptimizeMap(p, options);
+  options.trust_region.preconditioner = Preconditioner::kDiagonal;
+  const SolverResult diagonal = OptimizeMap(p, options);
+  EXPECT_TRUE(plain.converged && diagonal.converged);
+  EXPECT_NEAR(plain.objective, diagonal.objective, 1e-9 * std::abs(plain.objective));
+  EXPECT_LT(diagonal.hessian_products, plain.hessian_products);
+}
+
+// f = ||C - P||^2 / 2 on O(k) without a Hessian product: the finite-difference fallback.
+class PullTerm : public FunctionalMapTerm {
+ public:
+  explicit PullTerm(Eigen::MatrixXd P) : P_(std::move(P)) {}
+  int size() const override { return static_cast<int>(P_.rows()); }
+  std::string kind() const override { return "pull"; }
+  double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* g) const override {
+    if (g != nullptr) *g = C - P_;
+    return 0.5 * (C - P_).squaredNorm();
+  }
+
+ private:
+  Eigen::MatrixXd P_;
+};
+
+TEST(RiemannianTrustRegion, UserTermWithoutHessianConvergesByFiniteDifferences) {
+  std::mt19937 rng(23);
+  const int k = 16;
+  FunctionalMapProblem p = MakeIllConditionedProblem(k, rng);
+  p.AddTerm("pull", std::make_shared<PullTerm>(RandomOrthogonal(k, -1, rng)), 0.5);
+  SolverOptions options;
+  options.solver = SolverType::kRiemannianTrustRegion;
+  const SolverResult r = OptimizeMap(p, options);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LE(r.gradient_norm, 1e-8);
+  options.solver = SolverType::kWenYin;
+  options.max_iterations = 100000;
+  options.gradient_tolerance = 1e-10;
+  const SolverResult reference = OptimizeMap(p, options);
+  EXPECT_NEAR(r.objective, reference.objective, 1e-8 * std::abs(reference.objective));
+}
+
+TEST(RiemannianTrustRegion, IterationLimitIsReportedAsNotConverged) {
+  std::mt19937 rng(24);
+  const FunctionalMapProblem p = MakeIllConditionedProblem(16, rng);
+  for (SolverType type : kConstrained) {
+    SolverOptions options;
+    options.solver = type;
+    options.max_iterations = 2;
+    const SolverResult r = OptimizeMap(p, options);
+    EXPECT_FALSE(r.converged) << SolverName(type);
+    EXPECT_EQ(r.termination_type, Termination::kIterationLimit) << SolverName(type);
+    EXPECT_EQ(r.termination.rfind("iteration limit", 0), 0u) << SolverName(type) << r.termination;
+    EXPECT_GT(r.gradient_norm, options.gradient_tolerance) << SolverName(type);
+  }
+}
+
+// NaN from a user term ends every constrained solve with an error naming it.
+class NanTerm : public FunctionalMapTerm {
+ public:
+  explicit NanTerm(int k) : k_(k) {}
+  int size() const override { return k_; }
+  std::string kind() const override { return "nan"; }
+  double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* g) const override {
+    // Finite at the start, NaN once the iterate moves away from it.
+    const double bad = std::abs(C(0, 1) - start01_) > 1e-9 ? std::nan("") : 0.0;
+    if (g != nullptr) g->setZero(k_, k_);
+    return bad;
+  }
+  double start01_ = 0;
+
+ private:
+  int k_;
+};
+
+TEST(Solvers, NonFiniteUserTermEndsTheSolveWithAnErrorNamingIt) {
+  std::mt19937 rng(25);
+  const int k = 10;
+  FunctionalMapProblem base = MakeIllConditionedProblem(k, rng);
+  const Eigen::MatrixXd start = DefaultStart(base);
+  for (SolverType type : kConstrained) {
+    FunctionalMapProblem p = base;
+    auto term = std::make_shared<NanTerm>(k);
+    term->start01_ = start(0, 1);
+    p.AddTerm("exploding_prior", term);
+    SolverOptions options;
+    options.solver = type;
+    try {
+      const SolverResult r = OptimizeMap(p, options, start);
+      ADD_FAILURE() << SolverName(type) << " returned (" << r.termination << ")";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.subject(), "exploding_prior") << SolverName(type) << ": " << e.what();
+    }
   }
 }
 

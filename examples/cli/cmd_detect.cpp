@@ -13,6 +13,7 @@
 #include "pcofm/mesh_io.h"
 #include "pcofm/options.h"
 #include "pcofm/pipeline.h"
+#include "pcofm/problem_io.h"
 #include "pcofm/report.h"
 #include "pcofm/visualization.h"
 
@@ -21,7 +22,8 @@ namespace {
 
 const char kUsage[] =
     R"(usage: pcofm detect MESH [--out-map FILE] [--out-ply FILE] [--out-pairs FILE]
-                    [--report FILE.json] [--solver NAME] [--no-voting] [--k N]
+                    [--report FILE.json] [--save-problems DIR] [--solver NAME]
+                    [--no-voting] [--k N]
                     [--options FILE] [--set NAME=VALUE]... [--quiet]
 
 Finds the global intrinsic reflectional symmetry of MESH (.off, .obj, .ply,
@@ -34,9 +36,14 @@ outputs (each written atomically; none is written if the run fails):
   --out-pairs FILE   the symmetric point pairs: lines "P1 a b" (a == b for a
                      stationary point) and "P2 a b" (the voted pairs)
   --report FILE      JSON: input, options, every stage's seconds, counts,
-                     thresholds, objective, orthogonality error, confidence, path
+                     thresholds, objective, orthogonality error, confidence, path,
+                     "solves" (per Eq. 6 solve: converged, termination,
+                     gradient_norm, iterations, seconds)
+  --save-problems DIR  every Eq. 6 instance the run solved, as DIR/c1, DIR/c2
+                     (problem_io.h; re-solve with pcofm compare-solvers --problem)
 options:
-  --solver NAME      ceres-lbfgs (default), ceres-trust-region, wen-yin, ls, ir, zoomout
+  --solver NAME      riemannian-trust-region (default), ceres-lbfgs,
+                     ceres-trust-region, wen-yin, ls, ir, zoomout
   --no-voting        skip the electors' vote (steps 2.1-2.3 of Algorithm 1)
   --no-zoomout       skip the ZoomOut refinement of C2
   --k N              number of eigenfunctions (default 100)
@@ -48,7 +55,8 @@ options:
   --print-options    print the options that would be used, as JSON, and exit
   --format FMT       input format (off, obj, ply, stl) whatever the extension
   --quiet            no progress on stderr (what clean-up repaired is still
-                     printed, one line each: "pcofm: MESH: repaired: ...")
+                     printed, one line each: "pcofm: MESH: repaired: ..."), and no
+                     warning when a solve stops at its iteration or time limit
 
 exit status: 0 symmetry found; 3 no reliable symmetry found (confidence < 0.5;
 the outputs are still written, but do not trust the map); 1 bad input or option
@@ -64,6 +72,7 @@ int RunDetect(const std::vector<std::string>& args) {
   const std::string out_ply = p.Value("--out-ply", "");
   const std::string out_pairs = p.Value("--out-pairs", "");
   const std::string report = p.Value("--report", "");
+  const std::string save_problems = p.Value("--save-problems", "");
   const std::string options_file = p.Value("--options", "");
   const std::vector<std::string> sets = p.Values("--set");
   const std::string solver = p.Value("--solver", "");
@@ -172,9 +181,23 @@ int RunDetect(const std::vector<std::string>& args) {
       WriteFileAtomically(report, [&](std::ostream& os) {
         os << SymmetryReportJson(result, options, input) << '\n';
       });
+    if (!save_problems.empty())
+      for (const SolveRecord& s : result.solves)
+        SaveProblem(*s.problem, save_problems + "/" + s.name, s.start.size() ? &s.start : nullptr);
   } catch (...) {
     for (const std::string& w : written) std::remove(w.c_str());
     throw;
+  }
+  if (!quiet) {
+    for (const SolveRecord& s : result.solves) {
+      const SolverResult& r = s.result;
+      if (r.converged) continue;
+      std::fprintf(stderr,
+                   "pcofm: %s: warning: the %s solve (%s) did not converge: %s after %d "
+                   "iterations, relative gradient %.1e; the map depends on that limit\n",
+                   path.c_str(), s.name.c_str(), r.solver.c_str(), r.termination.c_str(),
+                   r.iterations, r.gradient_norm);
+    }
   }
   if (!quiet)
     std::fprintf(

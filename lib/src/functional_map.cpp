@@ -49,6 +49,16 @@ double FunctionalMapTerm::EvaluateOrthogonal(const Eigen::MatrixXd& C,
   return Evaluate(C, gradient);
 }
 
+bool FunctionalMapTerm::HessianProduct(const Eigen::MatrixXd&, const Eigen::MatrixXd&,
+                                       Eigen::MatrixXd*) const {
+  return false;
+}
+
+bool FunctionalMapTerm::HessianProductOrthogonal(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                                                 Eigen::MatrixXd* product) const {
+  return HessianProduct(C, E, product);
+}
+
 bool FunctionalMapTerm::AddToQuadraticForm(double, QuadraticForm*) const { return false; }
 
 std::shared_ptr<ceres::CostFunction> FunctionalMapTerm::MakeCostFunction(double*) const {
@@ -88,6 +98,14 @@ double LinearTerm::Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient)
   return E.squaredNorm();
 }
 
+bool LinearTerm::HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                                Eigen::MatrixXd* product) const {
+  CheckC(C, size());
+  CheckC(E, size());
+  *product = 2.0 * (E * A_) * A_.transpose();
+  return true;
+}
+
 bool LinearTerm::AddToQuadraticForm(double weight, QuadraticForm* form) const {
   // ||C A - B||^2 = <C A A^T, C> - 2 <B A^T, C> + ||B||^2.
   form->Q.noalias() += weight * (A_ * A_.transpose());
@@ -123,6 +141,14 @@ double LaplacianCommutativityTerm::Evaluate(const Eigen::MatrixXd& C,
   CheckC(C, size());
   if (gradient != nullptr) *gradient = 2.0 * D_.cwiseProduct(C);
   return D_.cwiseProduct(C).cwiseProduct(C).sum();
+}
+
+bool LaplacianCommutativityTerm::HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                                                Eigen::MatrixXd* product) const {
+  CheckC(C, size());
+  CheckC(E, size());
+  *product = 2.0 * D_.cwiseProduct(E);
+  return true;
 }
 
 bool LaplacianCommutativityTerm::AddToQuadraticForm(double weight, QuadraticForm* form) const {
@@ -200,6 +226,44 @@ double OperatorCommutativityTerm::Evaluate(const Eigen::MatrixXd& C,
     gradient->bottomLeftCorner(k - m, m) = 2.0 * (E21 * Xm.transpose());
   }
   return E11.squaredNorm() + E12.squaredNorm() + E21.squaredNorm();
+}
+
+bool OperatorCommutativityTerm::HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                                               Eigen::MatrixXd* product) const {
+  CheckC(C, size());
+  CheckC(E, size());
+  // f is quadratic: the Hessian is the gradient's linear part, at E (see Evaluate for
+  // the blocks when X, Y are confined to the leading m x m block).
+  const int k = size(), m = m_;
+  if (m == k) {
+    const Eigen::MatrixXd R = E * X_ - Y_ * E;
+    *product = 2.0 * (R * X_.transpose() - Y_.transpose() * R);
+    return true;
+  }
+  const auto Xm = X_.topLeftCorner(m, m);
+  const auto Ym = Y_.topLeftCorner(m, m);
+  const Eigen::MatrixXd R11 = E.topLeftCorner(m, m) * Xm - Ym * E.topLeftCorner(m, m);
+  const Eigen::MatrixXd R12 = -Ym * E.topRightCorner(m, k - m);
+  const Eigen::MatrixXd R21 = E.bottomLeftCorner(k - m, m) * Xm;
+  product->setZero(k, k);
+  product->topLeftCorner(m, m) = 2.0 * (R11 * Xm.transpose() - Ym.transpose() * R11);
+  product->topRightCorner(m, k - m) = -2.0 * (Ym.transpose() * R12);
+  product->bottomLeftCorner(k - m, m) = 2.0 * (R21 * Xm.transpose());
+  return true;
+}
+
+bool OperatorCommutativityTerm::HessianProductOrthogonal(const Eigen::MatrixXd& C,
+                                                         const Eigen::MatrixXd& E,
+                                                         Eigen::MatrixXd* product) const {
+  CheckC(C, size());
+  CheckC(E, size());
+  const int m = m_;
+  const auto Xm = X_.topLeftCorner(m, m);
+  const auto Ym = Y_.topLeftCorner(m, m);
+  const auto E11 = E.topLeftCorner(m, m);
+  product->setZero(size(), size());
+  product->topLeftCorner(m, m) = -2.0 * (Ym * E11 * Xm.transpose() + Ym.transpose() * E11 * Xm);
+  return true;
 }
 
 std::shared_ptr<ceres::CostFunction> OperatorCommutativityTerm::MakeCostFunction(

@@ -257,9 +257,11 @@ const std::vector<Field>& Fields() {
                          M(orientation_k)));
     f.push_back(ChoiceField<SolverType>(
         "solver.name", "Eq. 6 solver",
-        {"ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls", "ir", "zoomout"},
-        {SolverType::kCeresLbfgs, SolverType::kCeresTrustRegion, SolverType::kWenYin,
-         SolverType::kLeastSquares, SolverType::kIterativeRefinement, SolverType::kZoomOut},
+        {"riemannian-trust-region", "ceres-lbfgs", "ceres-trust-region", "wen-yin", "ls", "ir",
+         "zoomout"},
+        {SolverType::kRiemannianTrustRegion, SolverType::kCeresLbfgs, SolverType::kCeresTrustRegion,
+         SolverType::kWenYin, SolverType::kLeastSquares, SolverType::kIterativeRefinement,
+         SolverType::kZoomOut},
         M(solver.solver)));
     f.push_back(
         IntField("solver.max_iterations", "solver iteration limit", M(solver.max_iterations)));
@@ -268,6 +270,30 @@ const std::vector<Field>& Fields() {
     f.push_back(DoubleField("solver.function_tolerance", "relative decrease tolerance",
                             M(solver.function_tolerance)));
     f.push_back(DoubleField("solver.max_seconds", "time limit per solve", M(solver.max_seconds)));
+    f.push_back(DoubleField("solver.parameter_tolerance", "relative step tolerance",
+                            M(solver.parameter_tolerance)));
+    f.push_back(ChoiceField<LbfgsChart>(
+        "solver.lbfgs_chart", "ceres-lbfgs: chart of the manifold (diagonal: preconditioned)",
+        {"diagonal", "orthonormal"}, {LbfgsChart::kDiagonal, LbfgsChart::kOrthonormal},
+        M(solver.lbfgs_chart)));
+    f.push_back(IntField("solver.start_iterations",
+                         "CG steps of the start on the whole quadratic f (0: row solve only)",
+                         M(solver.start_iterations)));
+    f.push_back(DoubleField("solver.trust_region.precondition_below",
+                            "precondition once the relative gradient is below this",
+                            M(solver.trust_region.precondition_below)));
+    f.push_back(ChoiceField<Preconditioner>(
+        "solver.trust_region.preconditioner",
+        "riemannian-trust-region: truncated-CG preconditioner",
+        {"eigenbasis-diagonal", "diagonal", "none"},
+        {Preconditioner::kEigenbasisDiagonal, Preconditioner::kDiagonal, Preconditioner::kNone},
+        M(solver.trust_region.preconditioner)));
+    f.push_back(IntField("solver.trust_region.max_inner_iterations",
+                         "riemannian-trust-region: truncated-CG iterations per step (0: k(k-1)/2)",
+                         M(solver.trust_region.max_inner_iterations)));
+    f.push_back(DoubleField("solver.trust_region.initial_radius",
+                            "riemannian-trust-region: first radius (0: pi sqrt(k) / 8)",
+                            M(solver.trust_region.initial_radius)));
     f.push_back(IntField("solver.icp.iterations", "ir: ICP iterations (the paper: 20)",
                          M(solver.icp.iterations)));
     f.push_back(IntField("solver.icp.num_samples", "ir: vertices the ICP works on (0: all)",

@@ -476,9 +476,12 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o, cons
   if (hyps.size() > 1) {
     const int kh = std::min(k, std::max(2, o.hypothesis_k));
     for (auto& h : hyps) {
-      const FunctionalMapProblem problem =
-          MakeProblem(ctx, o, descriptors, h.region_columns, orientation).Truncated(kh);
-      const Eigen::MatrixXd C = OptimizeMap(problem, solver).C;
+      auto problem = std::make_shared<const FunctionalMapProblem>(
+          MakeProblem(ctx, o, descriptors, h.region_columns, orientation).Truncated(kh));
+      SolverResult r = OptimizeMap(*problem, solver);
+      const Eigen::MatrixXd C = r.C;
+      result.solves.push_back({"hypothesis_" + std::to_string(result.solves.size()),
+                               std::move(problem), Eigen::MatrixXd(), std::move(r)});
       h.score = SourceDistortion(ctx.agd, MapSources(C, ctx.basis.eigenvectors, S), D);
       result.hypothesis_scores.push_back(h.score);
     }
@@ -491,9 +494,11 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o, cons
     result.hypothesis = static_cast<int>(best - hyps.begin());
     std::iter_swap(hyps.begin(), best);
     hyps.resize(1);
-    hyps[0].C1 =
-        OptimizeMap(MakeProblem(ctx, o, descriptors, hyps[0].region_columns, orientation), solver)
-            .C;
+    auto problem = std::make_shared<const FunctionalMapProblem>(
+        MakeProblem(ctx, o, descriptors, hyps[0].region_columns, orientation));
+    SolverResult r1 = OptimizeMap(*problem, solver);
+    hyps[0].C1 = r1.C;
+    result.solves.push_back({"c1", std::move(problem), Eigen::MatrixXd(), std::move(r1)});
     clock.End("optimize_c1");
   }
 
@@ -539,10 +544,12 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o, cons
     if (voted_columns.size() > 0)
       problem.AddRegionTerm("voted_regions", voted_columns.A, voted_columns.B,
                             o.voted_region_weight);
-    const SolverResult r2 = OptimizeMap(problem, solver, h.C1);
+    SolverResult r2 = OptimizeMap(problem, solver, h.C1);
     C2 = r2.C;
     result.objective = r2.objective;
     result.orthogonality_error = r2.orthogonality_error;
+    result.solves.push_back({"c2", std::make_shared<const FunctionalMapProblem>(std::move(problem)),
+                             h.C1, std::move(r2)});
     clock.End("optimize_c2");
   } else if (o.use_fallback) {
     // --- fallback: no symmetric pair in the invariant set.

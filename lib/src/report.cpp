@@ -1,10 +1,52 @@
 #include "pcofm/report.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "pcofm/options.h"
 
 namespace pcofm {
+namespace {
+
+nlohmann::ordered_json Number(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
+}
+
+nlohmann::ordered_json SolverJson(const SolverResult& r, bool trace) {
+  nlohmann::ordered_json j;
+  j["solver"] = r.solver;
+  j["converged"] = r.converged;
+  j["termination"] = r.termination;
+  j["gradient_norm"] = Number(r.gradient_norm);
+  j["initial_gradient_norm"] = Number(r.initial_gradient_norm);
+  j["iterations"] = r.iterations;
+  j["inner_iterations"] = r.inner_iterations;
+  j["hessian_products"] = r.hessian_products;
+  j["seconds"] = r.seconds;
+  j["objective"] = r.objective;
+  j["orthogonality_error"] = r.orthogonality_error;
+  j["determinant"] = r.determinant;
+  nlohmann::ordered_json terms = nlohmann::ordered_json::array();
+  for (const auto& t : r.breakdown)
+    terms.push_back({{"name", t.name}, {"kind", t.kind}, {"weight", t.weight}, {"value", t.value}});
+  j["terms"] = terms;
+  if (trace && !r.trace.empty()) {
+    nlohmann::ordered_json s = nlohmann::ordered_json::array(), f = s, g = s;
+    for (const auto& p : r.trace) {
+      s.push_back(p.seconds);
+      f.push_back(p.objective);
+      g.push_back(Number(p.gradient_norm));
+    }
+    j["trace"] = {{"seconds", s}, {"objective", f}, {"gradient_norm", g}};
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string SolverResultJson(const SolverResult& result, bool trace, int indent) {
+  return SolverJson(result, trace).dump(indent);
+}
 
 std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& options,
                                const ReportInput& input, int indent) {
@@ -58,6 +100,9 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["fallback_used"] = r.path == "fallback";
   j["hypothesis"] = r.hypothesis;
   j["hypothesis_scores"] = r.hypothesis_scores;
+  json solves = json::object();
+  for (const auto& s : r.solves) solves[s.name] = json::parse(SolverJson(s.result, false).dump());
+  j["solves"] = solves;
   j["invariant_set"] = r.invariant_set.points;
   json pairs = json::array();
   for (const auto& [a, b] : r.pairs.pairs) pairs.push_back({a, b});

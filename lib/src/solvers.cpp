@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -23,16 +24,16 @@
 #include <Eigen/SVD>
 
 #include "pcofm/error.h"
+#include "pcofm/riemannian_hessian.h"
+#include "solver_internal.h"
 
 namespace pcofm {
 namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using internal::Clock;
+using internal::RunInfo;
+using internal::SecondsSince;
 
 // f and df/dC as a solver sees them: EvaluateOrthogonal on the manifold (when allowed),
 // Evaluate otherwise.
@@ -44,6 +45,21 @@ struct Objective {
   }
 };
 
+// Names the term that is not finite at C and throws (a solve never returns a C
+// computed from NaNs).
+[[noreturn]] void ThrowNonFinite(const Objective& f, const Eigen::MatrixXd& C) {
+  Eigen::MatrixXd g;
+  for (const auto& t : f.problem->terms()) {
+    if (t.weight == 0.0) continue;
+    const double v = f.orthogonal ? t.term->EvaluateOrthogonal(C, &g) : t.term->Evaluate(C, &g);
+    if (!std::isfinite(v) || !g.allFinite())
+      throw Error(t.name,
+                  "the term's value or gradient is not finite at an iterate; the solve "
+                  "stops");
+  }
+  throw Error("C", "the objective is not finite at an iterate (the quadratic terms overflow)");
+}
+
 class CeresObjective : public ceres::FirstOrderFunction {
  public:
   explicit CeresObjective(Objective f) : f_(f), k_(f.problem->k()) {}
@@ -51,26 +67,55 @@ class CeresObjective : public ceres::FirstOrderFunction {
     const Eigen::MatrixXd C = Eigen::Map<const RowMatrix>(x, k_, k_);
     Eigen::MatrixXd G;
     *cost = f_(C, gradient != nullptr ? &G : nullptr);
+    const bool finite = std::isfinite(*cost) && (gradient == nullptr || G.allFinite());
+    if (!finite) {
+      // Ceres would shorten the step and go on; the solve stops instead (see below).
+      if (failed_at_.size() == 0) failed_at_ = C;
+      return false;
+    }
     if (gradient != nullptr) Eigen::Map<RowMatrix>(gradient, k_, k_) = G;
-    return std::isfinite(*cost);
+    return true;
   }
   int NumParameters() const override { return k_ * k_; }
+  // Where a term first returned a non-finite value (empty if never).
+  const Eigen::MatrixXd& failed_at() const { return failed_at_; }
 
  private:
   Objective f_;
   int k_;
+  mutable Eigen::MatrixXd failed_at_;
+};
+
+// Ends a Ceres solve as soon as the objective reported a non-finite value.
+class AbortOnNonFinite : public ceres::IterationCallback {
+ public:
+  explicit AbortOnNonFinite(const CeresObjective* f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return f_->failed_at().size() ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const CeresObjective* f_;
 };
 
 // Stops Ceres when the gradient norm has dropped by the relative tolerance.
 class RelativeGradientStop : public ceres::IterationCallback {
  public:
-  RelativeGradientStop(double tolerance, bool verbose) : tolerance_(tolerance), verbose_(verbose) {}
+  RelativeGradientStop(double tolerance, bool verbose,
+                       std::vector<SolverTracePoint>* trace = nullptr,
+                       Clock::time_point t0 = Clock::now())
+      : tolerance_(tolerance), verbose_(verbose), trace_(trace), t0_(t0) {}
+  // With a scaled chart Ceres's gradient norm is in the chart's metric: `true_norm`
+  // then measures the Riemannian one at the current iterate (the solver must update
+  // the parameters every iteration).
+  std::function<double()> true_norm;
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (s.iteration == 0) initial_ = s.gradient_norm;
-    if (verbose_)
-      LOG(INFO) << "iteration " << s.iteration << " cost " << s.cost << " |grad| "
-                << s.gradient_norm;
-    if (s.gradient_norm <= tolerance_ * initial_) {
+    const double g = true_norm ? true_norm() : s.gradient_norm;
+    if (s.iteration == 0 && !(initial > 0)) initial = g;
+    if (trace_ != nullptr)
+      trace_->push_back({SecondsSince(t0_), s.cost, initial > 0 ? g / initial : 0.0});
+    if (verbose_) LOG(INFO) << "iteration " << s.iteration << " cost " << s.cost << " |grad| " << g;
+    if (g <= tolerance_ * initial) {
       reached_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
@@ -81,72 +126,146 @@ class RelativeGradientStop : public ceres::IterationCallback {
  private:
   double tolerance_;
   bool verbose_;
-  double initial_ = 0.0;
+  std::vector<SolverTracePoint>* trace_;
+  Clock::time_point t0_;
+
+ public:
+  double initial = 0.0;  // the norm the test is relative to; <= 0: the first iteration's
+
+ private:
   bool reached_ = false;
 };
 
-std::string Termination(ceres::TerminationType type, const std::string& message, bool gradient,
-                        bool* converged) {
-  *converged = false;
-  if (gradient || type == ceres::USER_SUCCESS) {
-    *converged = true;
-    return "gradient tolerance";
-  }
+// Ceres's termination in our terms; *detail gets Ceres's message for a failure.
+Termination FromCeres(ceres::TerminationType type, const std::string& message, bool gradient,
+                      std::string* detail) {
+  if (gradient || type == ceres::USER_SUCCESS) return Termination::kGradientTolerance;
   auto starts = [&](const char* p) { return message.rfind(p, 0) == 0; };
   if (type == ceres::CONVERGENCE) {
-    *converged = true;
-    if (starts("Function tolerance")) return "function tolerance";
-    if (starts("Parameter tolerance")) return "parameter tolerance";
-    if (starts("Gradient tolerance")) return "gradient tolerance";
-    return "converged: " + message;
+    if (starts("Function tolerance")) return Termination::kFunctionTolerance;
+    if (starts("Parameter tolerance")) return Termination::kStepTolerance;
+    return Termination::kGradientTolerance;
   }
   if (type == ceres::NO_CONVERGENCE) {
-    if (message.find("time") != std::string::npos) return "time limit";
-    return "max iterations";
+    if (message.find("time") != std::string::npos) return Termination::kTimeLimit;
+    return Termination::kIterationLimit;
   }
-  return "failure: " + message;
+  *detail = message;
+  return Termination::kFailure;
 }
 
-struct RunInfo {
-  Eigen::MatrixXd C;
-  int iterations = 0;
-  std::string termination;
-  bool converged = false;
-};
+// ||skewpart(C^T G)||_F: the Riemannian gradient norm of f at an orthogonal C.
+double RiemannianGradientNorm(const FunctionalMapProblem& problem, const Eigen::MatrixXd& C) {
+  Eigen::MatrixXd G;
+  problem.EvaluateOrthogonal(C, &G);
+  const Eigen::MatrixXd M = C.transpose() * G;
+  return 0.5 * (M - M.transpose()).norm();
+}
+
+// The chart scales s_m = 1 / sqrt(h_m) of LbfgsChart::kDiagonal: h the diagonal of the
+// Riemannian Hessian at the start in the skew basis (|h| clamped at 1e-6 of its largest),
+// normalised so that the start's gradient has the same norm in both charts.
+Eigen::VectorXd DiagonalChartScale(const FunctionalMapProblem& problem, const Eigen::MatrixXd& C) {
+  const int k = problem.k();
+  RiemannianDerivatives model(problem);
+  model.SetPoint(C);
+  const Eigen::MatrixXd d = model.HessianDiagonal().cwiseAbs();
+  const double floor = 1e-6 * std::max(d.maxCoeff(), 1e-300);
+  Eigen::VectorXd s(k * (k - 1) / 2), g(s.size());
+  int m = 0;
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j, ++m) {
+      s(m) = 1.0 / std::sqrt(std::max(d(i, j), floor));
+      g(m) = model.gradient()(i, j);
+    }
+  const double scaled = g.cwiseProduct(s).norm(), plain = g.norm();
+  if (scaled > 0 && plain > 0) s *= plain / scaled;
+  return s;
+}
 
 // L-BFGS with Ceres, on the orthogonal group (manifold != nullptr) or unconstrained.
-RunInfo CeresLbfgs(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o,
-                   bool on_manifold) {
+// One Ceres L-BFGS run from `start`: on the orthogonal group (with the scaled chart if
+// `scale` is non-empty) or unconstrained; stops at ||grad|| <= tolerance * g0 (g0 <= 0:
+// the run's own first gradient norm) or at max_iterations.
+RunInfo CeresLbfgsRun(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o,
+                      bool on_manifold, const Eigen::VectorXd& scale, double tolerance, double g0,
+                      int max_iterations, Clock::time_point t0) {
   const int k = f.problem->k();
   RowMatrix x = start;
   std::unique_ptr<ceres::GradientProblem> gp;
-  if (on_manifold) {
-    gp = std::make_unique<ceres::GradientProblem>(new CeresObjective(f),
+  auto* objective = new CeresObjective(f);  // owned by gp
+  const bool scaled = on_manifold && scale.size() > 0;
+  if (scaled) {
+    gp = std::make_unique<ceres::GradientProblem>(
+        objective, new OrthogonalGroupManifold(k, o.retraction, scale));
+  } else if (on_manifold) {
+    gp = std::make_unique<ceres::GradientProblem>(objective,
                                                   new OrthogonalGroupManifold(k, o.retraction));
   } else {
-    gp = std::make_unique<ceres::GradientProblem>(new CeresObjective(f));
+    gp = std::make_unique<ceres::GradientProblem>(objective);
   }
   ceres::GradientProblemSolver::Options opts;
   opts.line_search_direction_type = ceres::LBFGS;
   opts.max_lbfgs_rank = o.lbfgs_rank;
   opts.use_approximate_eigenvalue_bfgs_scaling = o.lbfgs_eigenvalue_scaling;
-  opts.max_num_iterations = o.max_iterations;
+  opts.max_num_iterations = max_iterations;
   opts.max_solver_time_in_seconds = o.max_seconds;
   opts.function_tolerance = o.function_tolerance;
   opts.gradient_tolerance = 0.0;  // the relative test below replaces Ceres's absolute one
   opts.parameter_tolerance = o.parameter_tolerance;
   opts.logging_type = ceres::SILENT;
-  RelativeGradientStop stop(o.gradient_tolerance, o.verbose);
+  std::vector<SolverTracePoint> trace;
+  RelativeGradientStop stop(tolerance, o.verbose, o.trace ? &trace : nullptr, t0);
+  stop.initial = g0;
+  if (scaled) {
+    opts.update_state_every_iteration = true;
+    stop.true_norm = [&] { return RiemannianGradientNorm(*f.problem, Eigen::MatrixXd(x)); };
+  }
   opts.callbacks.push_back(&stop);
+  AbortOnNonFinite abort(objective);
+  opts.callbacks.push_back(&abort);
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(opts, *gp, x.data(), &summary);
+  if (objective->failed_at().size()) ThrowNonFinite(f, objective->failed_at());
   RunInfo out;
   out.C = x;
   out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   out.termination =
-      Termination(summary.termination_type, summary.message, stop.reached(), &out.converged);
+      FromCeres(summary.termination_type, summary.message, stop.reached(), &out.detail);
+  out.trace = std::move(trace);
   if (o.verbose) LOG(INFO) << summary.BriefReport();
   return out;
+}
+
+// L-BFGS with Ceres, on the orthogonal group or unconstrained. The diagonal chart
+// (LbfgsChart::kDiagonal) is used from trust_region.precondition_below on (solvers.h).
+RunInfo CeresLbfgs(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o,
+                   bool on_manifold, Clock::time_point t0 = Clock::now()) {
+  const int k = f.problem->k();
+  const double below = o.trust_region.precondition_below;
+  if (!on_manifold || o.lbfgs_chart != LbfgsChart::kDiagonal || k < 2 ||
+      below <= o.gradient_tolerance)
+    return CeresLbfgsRun(f, start, o, on_manifold, {}, o.gradient_tolerance, -1, o.max_iterations,
+                         t0);
+  const double g0 = RiemannianGradientNorm(*f.problem, start);
+  RunInfo first = CeresLbfgsRun(f, start, o, true, {}, below, g0, o.max_iterations, t0);
+  if (first.termination != Termination::kGradientTolerance) return first;
+  const int left = o.max_iterations - first.iterations;
+  if (left <= 0) {
+    first.termination = Termination::kIterationLimit;
+    return first;
+  }
+  RunInfo second = CeresLbfgsRun(f, first.C, o, true, DiagonalChartScale(*f.problem, first.C),
+                                 o.gradient_tolerance, g0, left, t0);
+  second.iterations += first.iterations;
+  second.detail = second.detail.empty()
+                      ? "diagonal chart after " + std::to_string(first.iterations) + " iterations"
+                      : second.detail;
+  if (o.trace) {
+    first.trace.insert(first.trace.end(), second.trace.begin(), second.trace.end());
+    second.trace = std::move(first.trace);
+  }
+  return second;
 }
 
 RunInfo CeresTrustRegion(const FunctionalMapProblem& problem, const Eigen::MatrixXd& start,
@@ -170,8 +289,7 @@ RunInfo CeresTrustRegion(const FunctionalMapProblem& problem, const Eigen::Matri
   RunInfo out;
   if (keep.empty()) {
     out.C = start;
-    out.termination = "no terms";
-    out.converged = true;
+    out.termination = Termination::kGradientTolerance;  // f is constant
     return out;
   }
   ceres::Solver::Options opts;
@@ -185,14 +303,16 @@ RunInfo CeresTrustRegion(const FunctionalMapProblem& problem, const Eigen::Matri
   opts.parameter_tolerance = o.parameter_tolerance;
   opts.num_threads = std::max(1, o.num_threads);
   opts.logging_type = ceres::SILENT;
-  RelativeGradientStop stop(o.gradient_tolerance, o.verbose);
+  std::vector<SolverTracePoint> trace;
+  RelativeGradientStop stop(o.gradient_tolerance, o.verbose, o.trace ? &trace : nullptr);
   opts.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(opts, &p, &summary);
   out.C = x;
   out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   out.termination =
-      Termination(summary.termination_type, summary.message, stop.reached(), &out.converged);
+      FromCeres(summary.termination_type, summary.message, stop.reached(), &out.detail);
+  out.trace = std::move(trace);
   if (o.verbose) LOG(INFO) << summary.BriefReport();
   return out;
 }
@@ -209,6 +329,7 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   RowMatrix X = start, XP(k, k);
   Eigen::MatrixXd G;
   double F = f(X, &G);
+  if (!std::isfinite(F) || !G.allFinite()) ThrowNonFinite(f, X);
   auto skew_part = [&](const RowMatrix& Xm, const Eigen::MatrixXd& Gm) {
     const Eigen::MatrixXd M = Xm.transpose() * Gm;
     return Eigen::MatrixXd(0.5 * (M - M.transpose()));
@@ -222,15 +343,21 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   std::deque<std::pair<double, double>> recent;  // (parameter change, function change)
   Eigen::VectorXd d(manifold.TangentSize());
   RunInfo out;
-  out.termination = "max iterations";
+  out.termination = Termination::kIterationLimit;
+  out.initial_gradient_norm = g0;
+  bool done = false;
   if (!(gnorm > o.gradient_tolerance * g0) || g0 == 0.0) {
-    out.termination = "gradient tolerance";
-    out.converged = true;
+    out.termination = Termination::kGradientTolerance;
+    done = true;
   }
+  auto record = [&] {
+    if (o.trace) out.trace.push_back({SecondsSince(t0), F, g0 > 0 ? gnorm / g0 : 0.0});
+  };
+  record();
   int it = 0;
-  while (!out.converged && it < o.max_iterations) {
+  while (!done && it < o.max_iterations) {
     if (SecondsSince(t0) > o.max_seconds) {
-      out.termination = "time limit";
+      out.termination = Termination::kTimeLimit;
       break;
     }
     ++it;
@@ -246,12 +373,7 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
       if (F <= Cval - w.armijo * tau * deriv || nls >= w.max_backtracks) break;
       tau *= w.backtrack;
     }
-    if (!std::isfinite(F)) {
-      X = XP;
-      F = FP;
-      out.termination = "failure: non-finite objective";
-      break;
-    }
+    if (!std::isfinite(F) || !G.allFinite()) ThrowNonFinite(f, X);
     K = skew_part(X, G);
     gnorm = K.norm();
     dtX = 2.0 * X * K;
@@ -275,15 +397,16 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
       mx += a / recent.size();
       mf += b / recent.size();
     }
+    record();
     if (gnorm <= o.gradient_tolerance * g0) {
-      out.termination = "gradient tolerance";
-      out.converged = true;
+      out.termination = Termination::kGradientTolerance;
+      done = true;
     } else if (recent.size() == 5 && mf <= o.function_tolerance) {
-      out.termination = "function tolerance";
-      out.converged = true;
+      out.termination = Termination::kFunctionTolerance;
+      done = true;
     } else if (recent.size() == 5 && mx <= o.parameter_tolerance) {
-      out.termination = "parameter tolerance";
-      out.converged = true;
+      out.termination = Termination::kStepTolerance;
+      done = true;
     }
     const double Qnew = w.memory * Qref + 1.0;
     Cval = (w.memory * Qref * Cval + F) / Qnew;
@@ -291,41 +414,125 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   }
   out.C = X;
   out.iterations = it;
+  out.gradient_norm = g0 > 0 ? gnorm / g0 : 0.0;
   return out;
 }
 
-// Row-separable least squares of the folded quadratic form.
-Eigen::MatrixXd RowSolve(const QuadraticForm& q) {
-  const int k = q.k();
-  Eigen::MatrixXd C(k, k);
-  Eigen::MatrixXd H(k, k);
-  for (int i = 0; i < k; ++i) {
-    H = q.Q;
-    H.diagonal() += q.W.row(i).transpose();
-    // A tiny ridge keeps rows with fewer constraints than unknowns at their
-    // minimum-norm solution (the right-hand side lies in the range of H).
-    const double ridge = 1e-12 * std::max(H.trace() / k, std::numeric_limits<double>::min());
-    H.diagonal().array() += ridge;
-    Eigen::LLT<Eigen::MatrixXd> llt(H);
-    if (llt.info() == Eigen::Success) {
-      C.row(i) = llt.solve(q.L.row(i).transpose()).transpose();
-    } else {
-      C.row(i) = H.ldlt().solve(q.L.row(i).transpose()).transpose();
+// The folded form's least squares separates by rows: row i of C solves
+// (Q + diag(W(i, :))) c_i = L(i, :)^T. RowSolver keeps the k Cholesky factors, so that
+// it can also precondition the conjugate gradients of the whole problem.
+class RowSolver {
+ public:
+  explicit RowSolver(const QuadraticForm& q) : k_(q.k()), llt_(k_), ldlt_(k_), use_ldlt_(k_) {
+    Eigen::MatrixXd H(k_, k_);
+    for (int i = 0; i < k_; ++i) {
+      H = q.Q;
+      H.diagonal() += q.W.row(i).transpose();
+      // A tiny ridge keeps rows with fewer constraints than unknowns at their
+      // minimum-norm solution (the right-hand side lies in the range of H).
+      const double ridge = 1e-12 * std::max(H.trace() / k_, std::numeric_limits<double>::min());
+      H.diagonal().array() += ridge;
+      llt_[i].compute(H);
+      use_ldlt_[i] = llt_[i].info() != Eigen::Success;
+      if (use_ldlt_[i]) ldlt_[i].compute(H);
     }
   }
-  return C;
+  // Row i of the result: R(i, :) (Q + diag(W(i, :)))^{-1}.
+  Eigen::MatrixXd Solve(const Eigen::MatrixXd& R) const {
+    Eigen::MatrixXd Z(k_, k_);
+    for (int i = 0; i < k_; ++i) {
+      if (use_ldlt_[i])
+        Z.row(i) = ldlt_[i].solve(R.row(i).transpose()).transpose();
+      else
+        Z.row(i) = llt_[i].solve(R.row(i).transpose()).transpose();
+    }
+    return Z;
+  }
+
+ private:
+  int k_;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;
+  std::vector<Eigen::LDLT<Eigen::MatrixXd>> ldlt_;
+  std::vector<bool> use_ldlt_;
+};
+
+Eigen::MatrixXd RowSolve(const QuadraticForm& q) { return RowSolver(q).Solve(q.L); }
+
+// Terms whose f is a known quadratic with an exact Hessian: the folded form and the
+// operator terms. Then grad f(C) = H[C] - b is affine and the least squares is linear.
+bool QuadraticWithHessian(const FunctionalMapProblem& problem) {
+  for (const auto& t : problem.terms()) {
+    if (t.weight == 0.0) continue;
+    QuadraticForm probe(problem.k());
+    if (t.term->AddToQuadraticForm(t.weight, &probe)) continue;
+    if (dynamic_cast<const OperatorCommutativityTerm*>(t.term.get()) == nullptr) return false;
+  }
+  return true;
+}
+
+// The unconstrained minimiser of a QuadraticWithHessian problem: conjugate gradients
+// on H[C] = b (b = -grad f(0)), preconditioned by the row solve of the folded part,
+// from the row solution; at most max_iterations, or down to ||r|| <= tolerance ||r_0||.
+Eigen::MatrixXd QuadraticLeastSquares(const FunctionalMapProblem& problem, int max_iterations,
+                                      double tolerance, int* iterations) {
+  const int k = problem.k();
+  const QuadraticForm& q = problem.quadratic_part();
+  const RowSolver rows(q);
+  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(k, k);
+  auto H = [&](const Eigen::MatrixXd& E) {
+    Eigen::MatrixXd out = 2.0 * (E * q.Q + q.W.cwiseProduct(E)), product;
+    for (const auto& t : problem.terms()) {
+      if (t.weight == 0.0 ||
+          dynamic_cast<const OperatorCommutativityTerm*>(t.term.get()) == nullptr)
+        continue;
+      t.term->HessianProduct(zero, E, &product);
+      out += t.weight * product;
+    }
+    return out;
+  };
+  // With the factor 2 of the gradient: H[C] = 2 (C Q + W .* C) + ..., b = 2 L.
+  const Eigen::MatrixXd b = 2.0 * q.L;
+  Eigen::MatrixXd X = rows.Solve(q.L);
+  Eigen::MatrixXd R = b - H(X);
+  Eigen::MatrixXd Z = 0.5 * rows.Solve(R);
+  Eigen::MatrixXd D = Z;
+  double zr = Z.cwiseProduct(R).sum();
+  const double r0 = R.norm();
+  int it = 0;
+  for (; it < max_iterations && R.norm() > tolerance * r0 && zr > 0; ++it) {
+    const Eigen::MatrixXd HD = H(D);
+    const double dHd = D.cwiseProduct(HD).sum();
+    if (!(dHd > 0)) break;
+    const double alpha = zr / dHd;
+    X += alpha * D;
+    R -= alpha * HD;
+    Z = 0.5 * rows.Solve(R);
+    const double zr_new = Z.cwiseProduct(R).sum();
+    D = Z + (zr_new / zr) * D;
+    zr = zr_new;
+  }
+  if (iterations != nullptr) *iterations = it;
+  return X;
 }
 
 RunInfo LeastSquares(const FunctionalMapProblem& problem, const SolverOptions& options) {
   RunInfo run;
-  run.C = RowSolve(problem.quadratic_part());
   if (problem.IsQuadraticForm()) {
-    run.termination = "direct solve";
-    run.converged = true;
+    run.C = RowSolve(problem.quadratic_part());
+    run.termination = Termination::kDirectSolve;
     return run;
   }
-  run = CeresLbfgs(Objective{&problem, false}, run.C, options, /*on_manifold=*/false);
-  run.termination = "l-bfgs: " + run.termination;
+  if (QuadraticWithHessian(problem)) {
+    run.C = QuadraticLeastSquares(problem, std::max(1, options.max_iterations),
+                                  options.gradient_tolerance, &run.iterations);
+    run.termination = run.iterations < options.max_iterations ? Termination::kGradientTolerance
+                                                              : Termination::kIterationLimit;
+    run.detail = "preconditioned conjugate gradients";
+    return run;
+  }
+  run = CeresLbfgs(Objective{&problem, false}, RowSolve(problem.quadratic_part()), options,
+                   /*on_manifold=*/false);
+  run.detail = "unconstrained l-bfgs";
   return run;
 }
 
@@ -342,6 +549,20 @@ void CheckOptions(const SolverOptions& o) {
     if (!(v >= 0.0) || std::isnan(v)) bad(name, "must be >= 0");
   if (o.determinant < -1 || o.determinant > 1) bad("determinant", "must be -1, 0 or +1");
   if (o.lbfgs_rank < 1) bad("lbfgs_rank", "must be >= 1");
+  if (o.start_iterations < 0) bad("start_iterations", "must be >= 0");
+  const TrustRegionOptions& tr = o.trust_region;
+  if (!(tr.initial_radius >= 0) || !(tr.max_radius >= 0) || !std::isfinite(tr.initial_radius) ||
+      !std::isfinite(tr.max_radius))
+    bad("trust_region", "initial_radius and max_radius must be finite and >= 0 (0: automatic)");
+  if (!(tr.acceptance > 0 && tr.acceptance < 0.25))
+    bad("trust_region.acceptance", "must be in (0, 0.25)");
+  if (tr.max_inner_iterations < 0) bad("trust_region.max_inner_iterations", "must be >= 0");
+  if (!(tr.kappa > 0 && tr.kappa < 1)) bad("trust_region.kappa", "must be in (0, 1)");
+  if (!(tr.theta > 0 && tr.theta <= 1)) bad("trust_region.theta", "must be in (0, 1]");
+  if (!(tr.precondition_below >= 0) || std::isnan(tr.precondition_below))
+    bad("trust_region.precondition_below", "must be >= 0");
+  if (!(tr.preconditioner_floor > 0 && tr.preconditioner_floor <= 1))
+    bad("trust_region.preconditioner_floor", "must be in (0, 1]");
   if (o.icp.iterations < 0) bad("icp.iterations", "must be >= 0");
   if (o.zoomout.step < 1) bad("zoomout.step", "must be >= 1");
   if (o.zoomout.start_k < 1) bad("zoomout.start_k", "must be >= 1");
@@ -409,7 +630,7 @@ Sample MakeSample(const Eigenbasis& basis, int k, int num_samples, unsigned seed
 }
 
 SolverResult Finish(const FunctionalMapProblem& problem, SolverType type, RunInfo run,
-                    Clock::time_point t0) {
+                    const Eigen::MatrixXd& C0, Clock::time_point t0) {
   SolverResult r;
   r.solver = SolverName(type);
   r.C = std::move(run.C);
@@ -421,8 +642,26 @@ SolverResult Finish(const FunctionalMapProblem& problem, SolverType type, RunInf
   r.orthogonality_error = OrthogonalityError(r.C);
   r.determinant = r.C.determinant();
   r.iterations = run.iterations;
-  r.termination = std::move(run.termination);
-  r.converged = run.converged;
+  r.termination_type = run.termination;
+  r.termination = TerminationName(run.termination);
+  if (!run.detail.empty()) r.termination += " (" + run.detail + ")";
+  r.converged = IsConverged(run.termination);
+  r.inner_iterations = run.inner_iterations;
+  r.hessian_products = run.hessian_products;
+  r.trace = std::move(run.trace);
+  if (IsConstrained(type)) {
+    r.initial_gradient_norm = std::isnan(run.initial_gradient_norm)
+                                  ? RiemannianGradientNorm(problem, C0)
+                                  : run.initial_gradient_norm;
+    if (std::isnan(run.gradient_norm)) {
+      const double g = RiemannianGradientNorm(problem, r.C);
+      r.gradient_norm = r.initial_gradient_norm > 0 ? g / r.initial_gradient_norm : 0.0;
+    } else {
+      r.gradient_norm = run.gradient_norm;
+    }
+  } else {
+    r.initial_gradient_norm = r.gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  }
   r.seconds = SecondsSince(t0);
   return r;
 }
@@ -439,9 +678,7 @@ SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& 
                                std::to_string(start->cols()));
     if (!start->allFinite()) throw Error("start", "has non-finite entries");
   }
-  const bool constrained = o.solver == SolverType::kCeresLbfgs ||
-                           o.solver == SolverType::kCeresTrustRegion ||
-                           o.solver == SolverType::kWenYin;
+  const bool constrained = IsConstrained(o.solver);
   Eigen::MatrixXd C0;
   if (constrained) {
     if (start != nullptr) {
@@ -452,20 +689,23 @@ SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& 
       const int det = o.determinant != 0 ? o.determinant : Sign(start->determinant());
       C0 = ProjectToOrthogonal(*start, det);
     } else {
-      C0 = DefaultStart(problem, o.determinant);
+      C0 = DefaultStart(problem, o.determinant, o.start_iterations);
     }
   }
   const Objective f{&problem, o.use_orthogonality_identity};
   RunInfo run;
   switch (o.solver) {
     case SolverType::kCeresLbfgs:
-      run = CeresLbfgs(f, C0, o, /*on_manifold=*/true);
+      run = CeresLbfgs(f, C0, o, /*on_manifold=*/true, t0);
       break;
     case SolverType::kCeresTrustRegion:
       run = CeresTrustRegion(problem, C0, o);
       break;
     case SolverType::kWenYin:
       run = WenYin(f, C0, o, t0);
+      break;
+    case SolverType::kRiemannianTrustRegion:
+      run = internal::RiemannianTrustRegion(problem, C0, o, t0);
       break;
     case SolverType::kLeastSquares:
       run = LeastSquares(problem, o);
@@ -474,8 +714,8 @@ SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& 
       const Eigenbasis& basis = NeedBasis(o, k, "ir");
       const Eigen::MatrixXd C = start != nullptr ? *start : SolveLeastSquares(problem, o);
       run.C = RefineIcp(C, basis, o.icp, &run.iterations);
-      run.termination = run.iterations < o.icp.iterations ? "map unchanged" : "max iterations";
-      run.converged = true;
+      run.termination = run.iterations < o.icp.iterations ? Termination::kFixedPoint
+                                                          : Termination::kIterationLimit;
       break;
     }
     case SolverType::kZoomOut: {
@@ -483,7 +723,7 @@ SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& 
       const int k0 = std::min(o.zoomout.start_k, k);
       const FunctionalMapProblem small = problem.Truncated(k0);
       SolverOptions inner = o;
-      inner.solver = SolverType::kCeresLbfgs;
+      inner.solver = SolverType::kRiemannianTrustRegion;
       SolverResult first;
       if (start != nullptr) {
         const Eigen::MatrixXd block = start->topLeftCorner(k0, k0);
@@ -495,13 +735,13 @@ SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& 
       int steps = 0;
       run.C = ZoomOut(first.C, basis, k, o.zoomout, &steps);
       run.iterations = first.iterations + steps;
-      run.termination = first.termination + " at k = " + std::to_string(k0) + ", then " +
-                        std::to_string(steps) + " zoomout steps";
-      run.converged = first.converged;
+      run.termination = first.termination_type;
+      run.detail =
+          "at k = " + std::to_string(k0) + ", then " + std::to_string(steps) + " zoomout steps";
       break;
     }
   }
-  return Finish(problem, o.solver, std::move(run), t0);
+  return Finish(problem, o.solver, std::move(run), C0, t0);
 }
 
 }  // namespace
@@ -520,13 +760,49 @@ std::string SolverName(SolverType type) {
       return "ir";
     case SolverType::kZoomOut:
       return "zoomout";
+    case SolverType::kRiemannianTrustRegion:
+      return "riemannian-trust-region";
   }
   return "unknown";
 }
 
 std::vector<SolverType> AllSolverTypes() {
-  return {SolverType::kCeresLbfgs,   SolverType::kCeresTrustRegion,    SolverType::kWenYin,
-          SolverType::kLeastSquares, SolverType::kIterativeRefinement, SolverType::kZoomOut};
+  return {SolverType::kCeresLbfgs,           SolverType::kCeresTrustRegion,    SolverType::kWenYin,
+          SolverType::kLeastSquares,         SolverType::kIterativeRefinement, SolverType::kZoomOut,
+          SolverType::kRiemannianTrustRegion};
+}
+
+bool IsConstrained(SolverType type) {
+  return type == SolverType::kCeresLbfgs || type == SolverType::kCeresTrustRegion ||
+         type == SolverType::kWenYin || type == SolverType::kRiemannianTrustRegion;
+}
+
+std::string TerminationName(Termination t) {
+  switch (t) {
+    case Termination::kGradientTolerance:
+      return "gradient tolerance";
+    case Termination::kFunctionTolerance:
+      return "function tolerance";
+    case Termination::kStepTolerance:
+      return "step tolerance";
+    case Termination::kDirectSolve:
+      return "direct solve";
+    case Termination::kFixedPoint:
+      return "fixed point";
+    case Termination::kIterationLimit:
+      return "iteration limit";
+    case Termination::kTimeLimit:
+      return "time limit";
+    case Termination::kFailure:
+      return "failure";
+  }
+  return "unknown";
+}
+
+bool IsConverged(Termination t) {
+  return t == Termination::kGradientTolerance || t == Termination::kFunctionTolerance ||
+         t == Termination::kStepTolerance || t == Termination::kDirectSolve ||
+         t == Termination::kFixedPoint;
 }
 
 SolverType ParseSolverType(const std::string& name) {
@@ -559,15 +835,16 @@ double OrthogonalityError(const Eigen::MatrixXd& C) {
 
 Eigen::MatrixXd SolveLeastSquares(const FunctionalMapProblem& problem, const SolverOptions& options,
                                   int* iterations) {
-  Eigen::MatrixXd C = RowSolve(problem.quadratic_part());
-  if (iterations != nullptr) *iterations = 0;
-  if (problem.IsQuadraticForm()) return C;
-  const RunInfo run = CeresLbfgs(Objective{&problem, false}, C, options, /*on_manifold=*/false);
+  RunInfo run = LeastSquares(problem, options);
   if (iterations != nullptr) *iterations = run.iterations;
   return run.C;
 }
 
-Eigen::MatrixXd DefaultStart(const FunctionalMapProblem& problem, int determinant) {
+Eigen::MatrixXd DefaultStart(const FunctionalMapProblem& problem, int determinant,
+                             int start_iterations) {
+  if (start_iterations > 0 && !problem.IsQuadraticForm() && QuadraticWithHessian(problem))
+    return ProjectToOrthogonal(QuadraticLeastSquares(problem, start_iterations, 0.0, nullptr),
+                               determinant);
   return ProjectToOrthogonal(RowSolve(problem.quadratic_part()), determinant);
 }
 

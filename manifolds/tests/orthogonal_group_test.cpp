@@ -80,6 +80,34 @@ INSTANTIATE_TEST_SUITE_P(
              std::to_string(info.param.n);
     });
 
+// The scaled chart (a metric for L-BFGS) is a manifold too, with the same points.
+TEST(OrthogonalGroupScaledChart, CeresManifoldInvariantsHoldAndPointsAgree) {
+  std::mt19937 rng(99);
+  for (int n : {4, 12}) {
+    std::uniform_real_distribution<double> uniform(0.2, 5.0);
+    const int t = n * (n - 1) / 2;
+    Eigen::VectorXd scale(t);
+    for (int m = 0; m < t; ++m) scale(m) = uniform(rng);
+    const OrthogonalGroupManifold scaled(n, Retraction::kCayley, scale), plain(n);
+    const ceres::Vector x = Flat(RandomOrthogonal(n, -1, rng));
+    const ceres::Vector delta = RandomTangent(t, 0.4, rng);
+    ceres::Vector y(n * n), y_plain(n * n);
+    ASSERT_TRUE(scaled.Plus(x.data(), delta.data(), y.data()));
+    // Plus in scaled coordinates d is Plus in orthonormal coordinates s .* d.
+    const ceres::Vector sd = scale.cwiseProduct(delta);
+    ASSERT_TRUE(plain.Plus(x.data(), sd.data(), y_plain.data()));
+    EXPECT_LT((y - y_plain).norm(), 1e-13);
+    using namespace ceres;
+    EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(scaled, x, delta, y, 1e-8);
+    // The tangent gradient is the orthonormal one times the scales.
+    const ceres::Vector G = RandomTangent(n * n, 1.0, rng);
+    ceres::Vector ts(t), tp(t);
+    scaled.RightMultiplyByPlusJacobian(x.data(), 1, G.data(), ts.data());
+    plain.RightMultiplyByPlusJacobian(x.data(), 1, G.data(), tp.data());
+    EXPECT_LT((ts - scale.cwiseProduct(tp)).norm(), 1e-13);
+  }
+}
+
 class OrthogonalGroupRetraction : public ::testing::TestWithParam<Retraction> {};
 
 TEST_P(OrthogonalGroupRetraction, ThousandChainedStepsStayOrthogonalAndKeepDet) {

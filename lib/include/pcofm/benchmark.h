@@ -17,10 +17,10 @@
 namespace pcofm {
 
 struct BenchmarkShape {
-  std::string name;       // "cat10", "mesh007"
+  std::string name;         // "cat10", "mesh007"
   std::string shape_class;  // "cat", "scape"
   std::string mesh_path;
-  std::string pairs_path;   // ground truth for this shape
+  std::string pairs_path;  // ground truth for this shape
 };
 
 // dataset: "tosca" or "scape"; ground_truth: "u" (TOSCA only) or "kim". Shapes

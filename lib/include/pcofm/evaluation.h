@@ -43,7 +43,6 @@ struct MapEvaluation {
   bool passes(double beta = 0.75) const { return correspondence_rate > beta; }
 };
 
-
 // Evaluates many maps of one mesh against one set of pairs: the geodesic
 // distances from the ground-truth points are computed once, in the constructor.
 class MapEvaluator {

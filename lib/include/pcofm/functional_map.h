@@ -81,6 +81,22 @@ class FunctionalMapTerm {
   // a gradient with the same Riemannian part skewpart(C^T G) as df_t/dC, if that is
   // cheaper. The default calls Evaluate.
   virtual double EvaluateOrthogonal(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const;
+  // Optional second derivatives, for the Riemannian trust-region solver
+  // (riemannian_hessian.h). HessianProduct sets *product (k x k) to the directional
+  // derivative of Evaluate's gradient along E: D^2 f_t(C)[E] = d/dt grad f_t(C + t E)
+  // at t = 0, and returns true; the default returns false, and the solver then
+  // differentiates the term's Riemannian gradient numerically along the retraction.
+  // HessianProductOrthogonal is the same for the gradient EvaluateOrthogonal returns
+  // (for orthogonal C; the two gradients may differ off the manifold, and the
+  // Riemannian Hessian needs the gradient and its derivative of the same extension).
+  // Its default calls HessianProduct, which is right when EvaluateOrthogonal is not
+  // overridden: a term that overrides EvaluateOrthogonal should override this too.
+  // CheckTermDerivatives (derivative_check.h) tests both against finite differences.
+  // Must be deterministic and thread-safe.
+  virtual bool HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                              Eigen::MatrixXd* product) const;
+  virtual bool HessianProductOrthogonal(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                                        Eigen::MatrixXd* product) const;
   // Optional: a term of the QuadraticForm shape adds weight * f_t to *form and returns
   // true; it is then evaluated through the folded form (and the `ls` solver can solve
   // it row by row).
@@ -107,6 +123,9 @@ class LinearTerm : public FunctionalMapTerm {
   int size() const override { return static_cast<int>(A_.rows()); }
   std::string kind() const override { return kind_; }
   double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override;
+  // D^2 f[E] = 2 E A A^T.
+  bool HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                      Eigen::MatrixXd* product) const override;
   bool AddToQuadraticForm(double weight, QuadraticForm* form) const override;
   std::shared_ptr<ceres::CostFunction> MakeCostFunction(double* offset) const override;
   std::shared_ptr<const FunctionalMapTerm> Truncated(int k0) const override;
@@ -132,6 +151,9 @@ class LaplacianCommutativityTerm : public FunctionalMapTerm {
   int size() const override { return static_cast<int>(eigenvalues_.size()); }
   std::string kind() const override { return "laplacian"; }
   double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override;
+  // D^2 f[E] = 2 D .* E, D_ij = (lam_i - lam_j)^2.
+  bool HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                      Eigen::MatrixXd* product) const override;
   bool AddToQuadraticForm(double weight, QuadraticForm* form) const override;
   std::shared_ptr<ceres::CostFunction> MakeCostFunction(double* offset) const override;
   std::shared_ptr<const FunctionalMapTerm> Truncated(int k0) const override;
@@ -158,7 +180,15 @@ class OperatorCommutativityTerm : public FunctionalMapTerm {
   std::string kind() const override { return "operator"; }
   double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override;
   double EvaluateOrthogonal(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override;
+  // D^2 f[E] = 2 ((E X - Y E) X^T - Y^T (E X - Y E)); for EvaluateOrthogonal's gradient
+  // -2 (Y E X^T + Y^T E X), which reads and writes only the leading m x m block.
+  bool HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                      Eigen::MatrixXd* product) const override;
+  bool HessianProductOrthogonal(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                                Eigen::MatrixXd* product) const override;
   std::shared_ptr<ceres::CostFunction> MakeCostFunction(double* offset) const override;
+  const Eigen::MatrixXd& X() const { return X_; }
+  const Eigen::MatrixXd& Y() const { return Y_; }
   // The leading k0 x k0 blocks of X and Y (exact when X, Y keep the leading subspace,
   // e.g. when they are diagonal in the eigenbasis).
   std::shared_ptr<const FunctionalMapTerm> Truncated(int k0) const override;

@@ -93,12 +93,11 @@ struct DetectOptions {
   // against 0 (docs/pipeline.md).
   double orientation_weight = 10.0;
   int orientation_k = 40;
-  // ceres-lbfgs. At most 300 iterations: on 11 TOSCA shapes 300 and 600 gave the
-  // rates of 2000 (the solver's own default, which rarely converges on these
-  // instances before it) at a sixth of the time; 100 lost 17 points on cat2.
+  // Eq. 6 solver: riemannian-trust-region to convergence (relative Riemannian gradient
+  // 1e-8; docs/solvers.md). Until December 2026 the pipeline ran ceres-lbfgs stopped at
+  // 300 iterations, which never converged at k = 100 (RESULTS.md compares the two).
   SolverOptions solver = [] {
     SolverOptions s;
-    s.max_iterations = 300;
     s.icp.num_samples = 2000;  // ir: the ICP on a vertex sample, like ZoomOut's
     return s;
   }();
@@ -127,6 +126,17 @@ struct DetectOptions {
 struct StageTime {
   std::string name;
   double seconds = 0;
+};
+
+// One Eq. 6 solve of a run: "c1" (step 1.4), "c2" (step 2.3), and "hypothesis_<i>"
+// when several hypotheses are scored. The problem is kept (its terms are shared, so
+// this is cheap): a caller can re-solve it with another solver, change a weight, or
+// save it (problem_io.h).
+struct SolveRecord {
+  std::string name;
+  std::shared_ptr<const FunctionalMapProblem> problem;
+  Eigen::MatrixXd start;  // the start it was given; empty: DefaultStart(problem)
+  SolverResult result;    // result.C is the solution; converged, termination, gradient_norm
 };
 
 struct SymmetryResult {
@@ -163,6 +173,7 @@ struct SymmetryResult {
   // followed; retry_kept: that run's map is the one returned.
   bool retried = false, retry_kept = false;
   std::vector<StageTime> timings;
+  std::vector<SolveRecord> solves;      // in the order they ran
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
 };
 

@@ -7,8 +7,10 @@
 // "thresholds" (the automatic ones of EstablishPairs, eps_SDF), "objective",
 // "orthogonality_error", "confidence", "involution_rate", "distortion",
 // "reliable", "path" ("pairs" | "fallback"), "fallback_used", "hypothesis",
-// "hypothesis_scores", and the point sets themselves ("invariant_set",
-// "pairs", "stationary", "voted_pairs"), all in input vertex numbering.
+// "hypothesis_scores", "solves" (SolverResultJson of every Eq. 6 solve, keyed by
+// SolveRecord::name: {"c1": {...}, "c2": {...}}), and the point sets themselves
+// ("invariant_set", "pairs", "stationary", "voted_pairs"), all in input vertex
+// numbering.
 // The CLI's --report writes it; the Python module returns it as a dict.
 #pragma once
 
@@ -26,5 +28,12 @@ struct ReportInput {
 
 std::string SymmetryReportJson(const SymmetryResult& result, const DetectOptions& options,
                                const ReportInput& input, int indent = 2);
+
+// One solve as JSON: {"solver", "converged", "termination", "gradient_norm" (relative,
+// null when not on O(k)), "initial_gradient_norm", "iterations", "inner_iterations",
+// "hessian_products", "seconds", "objective", "orthogonality_error", "determinant",
+// "terms": [{"name", "kind", "weight", "value"}]} and, with `trace` and a recorded
+// trace, "trace": {"seconds": [...], "objective": [...], "gradient_norm": [...]}.
+std::string SolverResultJson(const SolverResult& result, bool trace = false, int indent = -1);
 
 }  // namespace pcofm

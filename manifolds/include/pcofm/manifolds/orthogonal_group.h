@@ -37,6 +37,15 @@
 //                  O(n^3) per row; the n^2 x n(n-1)/2 matrix is never formed. This is
 //                  what ceres::GradientProblemSolver calls.
 //
+// Scaled chart (a metric for first-order solvers). With a scale vector s (TangentSize(),
+// positive), the tangent coordinates are d = s^{-1} .* d_orthonormal:
+//   Plus(X, d) = X * Retract(skew(s .* d)),   Minus(Y, X) = skew^{-1}(...) ./ s,
+//   PlusJacobian columns and the RightMultiplyByPlusJacobian output scaled by s.
+// A gradient method in these coordinates is the method preconditioned by diag(s^2):
+// with s_m = 1 / sqrt(h_m), h the diagonal of the Hessian in the skew basis, L-BFGS sees
+// a better conditioned problem (solvers.h, SolverOptions::lbfgs_chart). Step lengths and
+// gradient norms are then measured in that metric, not the Frobenius one.
+//
 // Invariants:
 //  - Plus(X, d) is orthogonal whenever X is (both retractions map so(n) into SO(n));
 //    rounding drift is O(eps) per step, and chaining steps does not accumulate it
@@ -72,6 +81,15 @@ class OrthogonalGroupManifold : public ceres::Manifold {
       : n_(n), retraction_(retraction) {
     CHECK_GE(n, 1) << "OrthogonalGroupManifold needs n >= 1";
   }
+  // The scaled chart; `scale` has TangentSize() positive finite entries.
+  OrthogonalGroupManifold(int n, Retraction retraction, const Eigen::VectorXd& scale)
+      : OrthogonalGroupManifold(n, retraction) {
+    CHECK_EQ(scale.size(), TangentSize()) << "one scale per tangent coordinate";
+    CHECK(scale.allFinite() && (scale.array() > 0).all()) << "scales must be positive";
+    scale_ = scale;
+  }
+  // Empty for the orthonormal chart.
+  const Eigen::VectorXd& scale() const { return scale_; }
 
   int n() const { return n_; }
   Retraction retraction() const { return retraction_; }
@@ -131,7 +149,7 @@ class OrthogonalGroupManifold : public ceres::Manifold {
   bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
     Eigen::Map<const RowMatrix> X(x, n_, n_);
     Eigen::Map<RowMatrix> Y(x_plus_delta, n_, n_);
-    const RowMatrix S = Skew(delta);
+    const RowMatrix S = scale_.size() ? Skew(Scaled(delta).data()) : Skew(delta);
     if (retraction_ == Retraction::kCayley) {
       // X (I - S/2)^{-1} (I + S/2) = 2 X (I - S/2)^{-1} - X, and Z = X (I - S/2)^{-1}
       // solves (I - S/2)^T Z^T = X^T, i.e. (I + S/2) Z^T = X^T: one LU, one solve.
@@ -152,9 +170,10 @@ class OrthogonalGroupManifold : public ceres::Manifold {
     for (int i = 0; i < n_; ++i) {
       for (int j = i + 1; j < n_; ++j, ++m) {
         // d(X S)(a, b) / d d_m = (X(a, i) [b == j] - X(a, j) [b == i]) / sqrt(2)
+        const double c = kInvSqrt2 * (scale_.size() ? scale_(m) : 1.0);
         for (int a = 0; a < n_; ++a) {
-          J(a * n_ + j, m) += X(a, i) * kInvSqrt2;
-          J(a * n_ + i, m) -= X(a, j) * kInvSqrt2;
+          J(a * n_ + j, m) += X(a, i) * c;
+          J(a * n_ + i, m) -= X(a, j) * c;
         }
       }
     }
@@ -171,7 +190,9 @@ class OrthogonalGroupManifold : public ceres::Manifold {
       Eigen::Map<const RowMatrix> G(ambient_matrix + static_cast<std::ptrdiff_t>(r) * ambient, n_,
                                     n_);
       M.noalias() = X.transpose() * G;
-      SkewCoordinates(M, tangent_matrix + static_cast<std::ptrdiff_t>(r) * tangent);
+      double* t = tangent_matrix + static_cast<std::ptrdiff_t>(r) * tangent;
+      SkewCoordinates(M, t);
+      if (scale_.size()) Eigen::Map<Eigen::VectorXd>(t, tangent).array() *= scale_.array();
     }
     return true;
   }
@@ -194,21 +215,31 @@ class OrthogonalGroupManifold : public ceres::Manifold {
     }
     if (!S.allFinite()) return false;
     SkewCoordinates(S, y_minus_x);
+    if (scale_.size())
+      Eigen::Map<Eigen::VectorXd>(y_minus_x, TangentSize()).array() /= scale_.array();
     return true;
   }
 
   bool MinusJacobian(const double* x, double* jacobian) const override {
+    // The orthonormal frame's J^T, rows divided by the scales: MinusJacobian * PlusJacobian = I.
     const int ambient = AmbientSize(), tangent = TangentSize();
     RowMatrix J(ambient, tangent);
-    PlusJacobian(x, J.data());
-    Eigen::Map<RowMatrix>(jacobian, tangent, ambient) = J.transpose();
+    OrthogonalGroupManifold(n_, retraction_).PlusJacobian(x, J.data());
+    Eigen::Map<RowMatrix> out(jacobian, tangent, ambient);
+    out = J.transpose();
+    if (scale_.size()) out = scale_.cwiseInverse().asDiagonal() * out;
     return true;
   }
 
  private:
+  Eigen::VectorXd Scaled(const double* d) const {
+    return Eigen::Map<const Eigen::VectorXd>(d, TangentSize()).cwiseProduct(scale_);
+  }
+
   static constexpr double kInvSqrt2 = 0.70710678118654752440;
   int n_;
   Retraction retraction_;
+  Eigen::VectorXd scale_;  // empty: orthonormal chart
 };
 
 }  // namespace pcofm

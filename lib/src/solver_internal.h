@@ -1,0 +1,41 @@
+// Internal to the solvers (solvers.cpp, riemannian_trust_region.cpp): what one run of
+// an iterative solver hands back to OptimizeMap, which completes the SolverResult.
+#pragma once
+
+#include <chrono>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pcofm/functional_map.h"
+#include "pcofm/solvers.h"
+
+namespace pcofm::internal {
+
+using Clock = std::chrono::steady_clock;
+
+inline double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct RunInfo {
+  Eigen::MatrixXd C;
+  int iterations = 0;
+  Termination termination = Termination::kIterationLimit;
+  std::string detail;  // appended to the termination's name, e.g. ZoomOut's steps
+  // ||grad f(C_0)|| and ||grad f(C)|| / ||grad f(C_0)|| (Riemannian) when the solver
+  // measures them; NaN otherwise (OptimizeMap then measures them for C on O(k)).
+  double initial_gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  double gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  int inner_iterations = 0;
+  long hessian_products = 0;
+  std::vector<SolverTracePoint> trace;
+};
+
+// The Riemannian trust region (riemannian_trust_region.cpp).
+RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::MatrixXd& start,
+                              const SolverOptions& options, Clock::time_point t0);
+
+}  // namespace pcofm::internal

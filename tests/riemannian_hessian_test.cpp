@@ -1,0 +1,326 @@
+// The Riemannian derivatives of Eq. 6 on O(k) (riemannian_hessian.h) and the
+// per-term derivative checks (derivative_check.h): every built-in term, a user term
+// with and one without a Hessian product, both W structures, both components.
+#include "pcofm/riemannian_hessian.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "pcofm/derivative_check.h"
+#include "pcofm/error.h"
+
+namespace pcofm {
+namespace {
+
+using RowMatrix = OrthogonalGroupManifold::RowMatrix;
+
+Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd M(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
+  return M;
+}
+
+Eigen::MatrixXd RandomOrthogonal(int n, int det, std::mt19937& rng) {
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Gaussian(n, n, rng));
+  Eigen::MatrixXd Q = qr.householderQ();
+  if ((Q.determinant() > 0) != (det > 0)) Q.col(0) *= -1.0;
+  return Q;
+}
+
+Eigen::MatrixXd RandomSkew(int n, std::mt19937& rng) {
+  const Eigen::MatrixXd M = Gaussian(n, n, rng);
+  return 0.5 * (M - M.transpose());
+}
+
+Eigen::MatrixXd Skew(const Eigen::MatrixXd& M) { return 0.5 * (M - M.transpose()); }
+
+// A quartic user term with its exact Hessian: f = sum_ij C_ij^4 / 4 + <P, C>.
+class QuarticTerm : public FunctionalMapTerm {
+ public:
+  QuarticTerm(Eigen::MatrixXd P, bool with_hessian) : P_(std::move(P)), hessian_(with_hessian) {}
+  int size() const override { return static_cast<int>(P_.rows()); }
+  std::string kind() const override { return "quartic"; }
+  double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override {
+    if (gradient != nullptr) *gradient = C.array().cube().matrix() + P_;
+    return 0.25 * C.array().pow(4).sum() + P_.cwiseProduct(C).sum();
+  }
+  bool HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                      Eigen::MatrixXd* product) const override {
+    if (!hessian_) return false;
+    *product = 3.0 * C.cwiseAbs2().cwiseProduct(E);
+    return true;
+  }
+
+ private:
+  Eigen::MatrixXd P_;
+  bool hessian_;
+};
+
+// Returns NaN once C(0, 0) goes below a threshold (a term that breaks mid-solve).
+class BrokenTerm : public FunctionalMapTerm {
+ public:
+  explicit BrokenTerm(int k) : k_(k) {}
+  int size() const override { return k_; }
+  std::string kind() const override { return "broken"; }
+  double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* gradient) const override {
+    if (gradient != nullptr) gradient->setConstant(k_, k_, std::nan(""));
+    return C(0, 0) * std::nan("");
+  }
+
+ private:
+  int k_;
+};
+
+// Descriptor + region + Laplacian + two block-confined operator terms (Y = -X, as the
+// orientation terms), the pipeline's mix at small k.
+FunctionalMapProblem PipelineLikeProblem(int k, std::mt19937& rng) {
+  FunctionalMapProblem p(k);
+  const Eigen::MatrixXd A = Gaussian(k, 3 * k, rng);
+  p.AddDescriptorTerm("descriptors", A,
+                      RandomOrthogonal(k, -1, rng) * A + 0.1 * Gaussian(k, 3 * k, rng));
+  p.AddRegionTerm("regions", Gaussian(k, 4, rng), Gaussian(k, 4, rng), 0.5);
+  Eigen::VectorXd lambda(k);
+  for (int i = 0; i < k; ++i) lambda(i) = 0.1 * i + 0.05 * std::sin(i);
+  p.AddLaplacianCommutativity("laplacian", lambda, 0.1);
+  const int m = k / 2;
+  for (int t = 0; t < 2; ++t) {
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(k, k);
+    X.topLeftCorner(m, m) = Gaussian(m, m, rng);
+    p.AddOperatorCommutativity("orientation_" + std::to_string(t), X, -X, 2.0);
+  }
+  return p;
+}
+
+// The reference: H(Omega) = skew(C^T D^2 f[C Omega]) - skew(Omega sym(C^T G)) with
+// Evaluate's gradient and every term's own (ambient) HessianProduct: an extension
+// other than the one RiemannianDerivatives uses, so agreement also checks that the
+// result does not depend on it.
+Eigen::MatrixXd ReferenceHessian(const FunctionalMapProblem& p, const Eigen::MatrixXd& C,
+                                 const Eigen::MatrixXd& Omega) {
+  Eigen::MatrixXd G;
+  p.Evaluate(C, &G);
+  const Eigen::MatrixXd E = C * Omega;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(C.rows(), C.cols()), product;
+  for (const auto& t : p.terms()) {
+    EXPECT_TRUE(t.term->HessianProduct(C, E, &product)) << t.name;
+    H += t.weight * product;
+  }
+  const Eigen::MatrixXd M = C.transpose() * G;
+  return Skew(C.transpose() * H) - Skew(Omega * (0.5 * (M + M.transpose())));
+}
+
+// Central difference of the transported Riemannian gradient along C Retract(t Omega).
+Eigen::MatrixXd NumericHessian(RiemannianDerivatives& model, const Eigen::MatrixXd& C,
+                               const Eigen::MatrixXd& Omega, double h = 1e-5) {
+  const OrthogonalGroupManifold manifold(static_cast<int>(C.rows()));
+  auto transported = [&](double t) {
+    const Eigen::MatrixXd Ct = C * Eigen::MatrixXd(manifold.Retract(RowMatrix(t * Omega)));
+    model.SetPoint(Ct);
+    return Eigen::MatrixXd(Skew(C.transpose() * Ct * model.gradient()));
+  };
+  const Eigen::MatrixXd H = (transported(h) - transported(-h)) / (2 * h);
+  model.SetPoint(C);
+  return H;
+}
+
+double Inner(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return a.cwiseProduct(b).sum(); }
+
+TEST(RiemannianDerivatives, GradientIsTheSkewPartAndValueMatchesTheProblem) {
+  std::mt19937 rng(1);
+  const int k = 12;
+  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  RiemannianDerivatives model(p);
+  EXPECT_TRUE(model.exact());
+  for (int det : {+1, -1}) {
+    const Eigen::MatrixXd C = RandomOrthogonal(k, det, rng);
+    const double f = model.SetPoint(C);
+    Eigen::MatrixXd G;
+    EXPECT_NEAR(f, p.Evaluate(C, &G), 1e-9 * std::abs(f));
+    const Eigen::MatrixXd grad = Skew(C.transpose() * G);
+    EXPECT_LT((model.gradient() - grad).norm(), 1e-10 * grad.norm());
+    EXPECT_NEAR(model.gradient_norm(), grad.norm(), 1e-10 * grad.norm());
+    EXPECT_LT((model.gradient() + model.gradient().transpose()).norm(), 1e-14 * grad.norm());
+    EXPECT_NEAR(model.Value(C), f, 1e-12 * std::abs(f));
+  }
+}
+
+TEST(RiemannianDerivatives, HessianMatchesFiniteDifferencesAndTheReferenceInBothComponents) {
+  std::mt19937 rng(2);
+  const int k = 14;
+  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  RiemannianDerivatives model(p);
+  for (int det : {+1, -1}) {
+    const Eigen::MatrixXd C = RandomOrthogonal(k, det, rng);
+    model.SetPoint(C);
+    for (int trial = 0; trial < 3; ++trial) {
+      const Eigen::MatrixXd Omega = RandomSkew(k, rng);
+      const Eigen::MatrixXd H = model.HessianProduct(Omega);
+      EXPECT_LT((H + H.transpose()).norm(), 1e-12 * H.norm()) << "not skew";
+      const Eigen::MatrixXd numeric = NumericHessian(model, C, Omega);
+      EXPECT_LT((H - numeric).norm(), 1e-6 * numeric.norm());
+      const Eigen::MatrixXd reference = ReferenceHessian(p, C, Omega);
+      EXPECT_LT((H - reference).norm(), 1e-10 * reference.norm());
+    }
+  }
+}
+
+TEST(RiemannianDerivatives, HessianIsSelfAdjointOnTheTangentSpace) {
+  std::mt19937 rng(3);
+  const int k = 16;
+  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  RiemannianDerivatives model(p);
+  model.SetPoint(RandomOrthogonal(k, -1, rng));
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::MatrixXd u = RandomSkew(k, rng), v = RandomSkew(k, rng);
+    const double uHv = Inner(u, model.HessianProduct(v)), vHu = Inner(v, model.HessianProduct(u));
+    EXPECT_NEAR(uHv, vHu, 1e-11 * (std::abs(uHv) + std::abs(vHu) + 1.0));
+  }
+  EXPECT_EQ(model.hessian_products(), 10);
+}
+
+TEST(RiemannianDerivatives, GeneralWPathAgreesWithTheStructuredOne) {
+  // A user term that folds into W (a Laplacian term the model cannot recognise) takes
+  // the general three-product path; the same problem written with the built-in term
+  // takes the structured one.
+  class HiddenLaplacian : public FunctionalMapTerm {
+   public:
+    explicit HiddenLaplacian(Eigen::VectorXd l) : term_(std::move(l)) {}
+    int size() const override { return term_.size(); }
+    std::string kind() const override { return "hidden"; }
+    double Evaluate(const Eigen::MatrixXd& C, Eigen::MatrixXd* g) const override {
+      return term_.Evaluate(C, g);
+    }
+    bool AddToQuadraticForm(double w, QuadraticForm* form) const override {
+      return term_.AddToQuadraticForm(w, form);
+    }
+
+   private:
+    LaplacianCommutativityTerm term_;
+  };
+  std::mt19937 rng(4);
+  const int k = 10;
+  const Eigen::MatrixXd A = Gaussian(k, 2 * k, rng), B = Gaussian(k, 2 * k, rng);
+  Eigen::VectorXd lambda(k);
+  for (int i = 0; i < k; ++i) lambda(i) = i * i * 0.01;
+  FunctionalMapProblem structured(k), general(k);
+  structured.AddDescriptorTerm("d", A, B);
+  general.AddDescriptorTerm("d", A, B);
+  structured.AddLaplacianCommutativity("l", lambda, 0.3);
+  general.AddTerm("l", std::make_shared<HiddenLaplacian>(lambda), 0.3);
+  RiemannianDerivatives ms(structured), mg(general);
+  const Eigen::MatrixXd C = RandomOrthogonal(k, +1, rng);
+  ms.SetPoint(C);
+  mg.SetPoint(C);
+  const Eigen::MatrixXd Omega = RandomSkew(k, rng);
+  const Eigen::MatrixXd hs = ms.HessianProduct(Omega), hg = mg.HessianProduct(Omega);
+  EXPECT_LT((hs - hg).norm(), 1e-12 * hg.norm());
+  EXPECT_LT((ms.HessianDiagonal() - mg.HessianDiagonal()).norm(),
+            1e-12 * mg.HessianDiagonal().norm());
+}
+
+TEST(RiemannianDerivatives, DiagonalIsTheHessianOnTheUnitSkewBasis) {
+  std::mt19937 rng(5);
+  const int k = 9;
+  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  RiemannianDerivatives model(p);
+  for (int det : {+1, -1}) {
+    model.SetPoint(RandomOrthogonal(k, det, rng));
+    const Eigen::MatrixXd d = model.HessianDiagonal();
+    EXPECT_LT((d - d.transpose()).norm(), 1e-12 * d.norm());
+    for (int i = 0; i < k; ++i) {
+      EXPECT_EQ(d(i, i), 0.0);
+      for (int j = i + 1; j < k; ++j) {
+        Eigen::MatrixXd E = Eigen::MatrixXd::Zero(k, k);
+        E(i, j) = M_SQRT1_2;
+        E(j, i) = -M_SQRT1_2;
+        const double exact = Inner(E, model.HessianProduct(E));
+        EXPECT_NEAR(d(i, j), exact, 1e-10 * (std::abs(exact) + 1.0)) << i << ", " << j;
+      }
+    }
+  }
+}
+
+TEST(RiemannianDerivatives, UserTermsWithAndWithoutAHessian) {
+  std::mt19937 rng(6);
+  const int k = 8;
+  const Eigen::MatrixXd P = Gaussian(k, k, rng);
+  for (bool with_hessian : {true, false}) {
+    FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+    p.AddTerm("quartic", std::make_shared<QuarticTerm>(P, with_hessian), 0.7);
+    RiemannianDerivatives model(p);
+    EXPECT_EQ(model.exact(), with_hessian);
+    const Eigen::MatrixXd C = RandomOrthogonal(k, -1, rng);
+    model.SetPoint(C);
+    const Eigen::MatrixXd Omega = RandomSkew(k, rng);
+    const Eigen::MatrixXd H = model.HessianProduct(Omega);
+    const Eigen::MatrixXd numeric = NumericHessian(model, C, Omega);
+    // The fallback is a one-sided difference with h = 2^-14 / ||Omega||: O(h) accurate.
+    EXPECT_LT((H - numeric).norm(), (with_hessian ? 1e-6 : 1e-3) * numeric.norm())
+        << (with_hessian ? "exact" : "finite difference");
+  }
+}
+
+TEST(RiemannianDerivatives, NonFiniteTermIsNamed) {
+  std::mt19937 rng(7);
+  const int k = 6;
+  FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  p.AddTerm("my_broken_term", std::make_shared<BrokenTerm>(k));
+  RiemannianDerivatives model(p);
+  try {
+    model.SetPoint(RandomOrthogonal(k, +1, rng));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "my_broken_term");
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DerivativeCheck, BuiltInTermsPass) {
+  std::mt19937 rng(8);
+  const int k = 10;
+  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  const Eigen::MatrixXd C = RandomOrthogonal(k, -1, rng);
+  for (const auto& t : p.terms()) {
+    const TermDerivativeErrors e = CheckTermDerivatives(*t.term, C);
+    EXPECT_TRUE(e.has_hessian) << t.name;
+    EXPECT_LT(e.gradient, 1e-7) << t.name;
+    EXPECT_LT(e.hessian, 1e-7) << t.name;
+    EXPECT_LT(e.riemannian_gradient, 1e-7) << t.name;
+    EXPECT_LT(e.riemannian_hessian, 1e-6) << t.name;
+  }
+}
+
+TEST(DerivativeCheck, CatchesAWrongHessian) {
+  class WrongHessian : public QuarticTerm {
+   public:
+    using QuarticTerm::QuarticTerm;
+    bool HessianProduct(const Eigen::MatrixXd& C, const Eigen::MatrixXd& E,
+                        Eigen::MatrixXd* product) const override {
+      *product = 2.0 * C.cwiseAbs2().cwiseProduct(E);  // should be 3
+      return true;
+    }
+  };
+  std::mt19937 rng(9);
+  const int k = 7;
+  const Eigen::MatrixXd C = RandomOrthogonal(k, +1, rng);
+  const TermDerivativeErrors good = CheckTermDerivatives(QuarticTerm(Gaussian(k, k, rng), true), C);
+  const TermDerivativeErrors bad = CheckTermDerivatives(WrongHessian(Gaussian(k, k, rng), true), C);
+  EXPECT_LT(good.hessian, 1e-7);
+  EXPECT_LT(good.riemannian_hessian, 1e-6);
+  EXPECT_GT(bad.hessian, 0.1);
+  EXPECT_GT(bad.riemannian_hessian, 1e-2);
+  const TermDerivativeErrors none =
+      CheckTermDerivatives(QuarticTerm(Gaussian(k, k, rng), false), C);
+  EXPECT_FALSE(none.has_hessian);
+  EXPECT_TRUE(std::isnan(none.hessian));
+  EXPECT_LT(none.riemannian_hessian, 1e-3);  // the solvers' finite-difference fallback
+}
+
+}  // namespace
+}  // namespace pcofm
