@@ -65,6 +65,10 @@ ABLATION = {
     "retry_unreliable=false": "retry of an unreliable map with a relaxed D_iso bound",
     "pairs.selection=union": "largest involution (back to the paper's union of ambiguous maps)",
     "orientation_weight=0": "orientation-reversing terms in Eq. 6",
+    "solver.name=ceres-lbfgs+solver.max_iterations=300+solver.start_iterations=0"
+    "+solver.lbfgs_chart=orthonormal":
+        "Eq. 6 solved to convergence (back to the default until December 2026: ceres-lbfgs "
+        "stopped at 300 iterations, from the row-solve start)",
 }
 
 
@@ -110,6 +114,39 @@ def ref(v):
     return "-" if v is None else (f"{v:.1f}" if isinstance(v, float) else str(v))
 
 
+# The default until December 2026: Eq. 6 stopped at 300 L-BFGS iterations (an ablation
+# row on U, a column beside ours on TOSCA Kim and SCAPE).
+LIMITED = ("ours+solver.name=ceres-lbfgs+solver.max_iterations=300+solver.start_iterations=0"
+           "+solver.lbfgs_chart=orthonormal")
+LABELS = {LIMITED: "ours, lbfgs-300"}
+
+
+def label(m):
+    return LABELS.get(m, m)
+
+
+def solve_seconds(res, method):
+    """Per shape: seconds of the C1 and C2 solves of the method (from its stage times)."""
+    out = []
+    for s in res["shapes"]:
+        m = s["methods"].get(method)
+        if m and not m.get("failed"):
+            st = m.get("stages", {})
+            out.append(st.get("optimize_c1", 0.0) + st.get("optimize_c2", 0.0))
+    return out
+
+
+def converged_counts(res, method):
+    """(solves that converged, solves) over the method's runs, when recorded."""
+    ok = total = 0
+    for s in res["shapes"]:
+        m = s["methods"].get(method, {})
+        for v in m.get("solves", {}).values():
+            total += 1
+            ok += bool(v.get("converged"))
+    return ok, total
+
+
 def per_class(res, methods, paper, paper_cols):
     """Rows: class, our methods' rate, paper's rates, our mesh rates, paper's mesh rates."""
     rows = []
@@ -121,9 +158,9 @@ def per_class(res, methods, paper, paper_cols):
         name = "**average**" if c == "all" else c
         rows.append("| " + " | ".join([name] + [cell(s) for s in st] + [ref(v) for v in p[:n]] +
                                       [mcell(s) for s in st] + [ref(v) for v in p[n:]]) + " |")
-    head = ("| class | " + " | ".join(methods) + " | " +
+    head = ("| class | " + " | ".join(label(m) for m in methods) + " | " +
             " | ".join(f"paper {c}" for c in paper_cols) + " | " +
-            " | ".join(f"{m} mesh" for m in methods) + " | " +
+            " | ".join(f"{label(m)} mesh" for m in methods) + " | " +
             " | ".join(f"paper {c} mesh" for c in paper_cols) + " |")
     sep = "|" + "---|" * (1 + 2 * len(methods) + 2 * n)
     return "\n".join([head, sep] + rows)
@@ -251,7 +288,7 @@ def main():
         w("")
     if tk:
         w("## Table 3: TOSCA with Kim et al.'s ground truth (gorilla included)\n")
-        m3 = [m for m in ("paper", "ours") if m in tk["methods"]]
+        m3 = [m for m in ("paper", LIMITED, "ours") if m in tk["methods"]]
         w(per_class(tk, m3, PAPER_T3, ["MT", "BIM", "Ours"]) + "\n")
         comp = [x["name"] for x in tk["shapes"] if x.get("gt_numbering") == "component"]
         if comp:
@@ -261,14 +298,39 @@ def main():
               "([docs/benchmark.md](benchmark.md#data)).\n")
     if sk:
         w("## Table 4: SCAPE with Kim et al.'s ground truth\n")
-        m4 = [m for m in ("paper", "ours") if m in sk["methods"]]
+        m4 = [m for m in ("paper", LIMITED, "ours") if m in sk["methods"]]
         st = [stats(sk["shapes"], m) for m in m4]
-        w("| | " + " | ".join(m4) + " | paper MT | paper BIM | paper Ours |")
+        w("| | " + " | ".join(label(m) for m in m4) + " | paper MT | paper BIM | paper Ours |")
         w("|---|" + "---|" * (len(m4) + 3))
         w("| corr. rate | " + " | ".join(cell(s) for s in st) + " | " +
           " | ".join(ref(v) for v in PAPER_T4[:3]) + " |")
         w("| mesh rate | " + " | ".join(mcell(s) for s in st) + " | " +
           " | ".join(PAPER_T4[3:]) + " |\n")
+
+    runs = [(lbl, r) for lbl, r in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk))
+            if r and LIMITED in r["methods"]]
+    if runs:
+        w("## Eq. 6 solved to convergence, beside the 300-iteration limit\n")
+        w("`ours` solves C1 and C2 with `riemannian-trust-region` to a relative Riemannian "
+          "gradient of 1e-8; `ours, lbfgs-300` is the default until December 2026 "
+          "(ceres-lbfgs stopped at 300 iterations, from the row-solve start, "
+          "`--methods ours+" + LIMITED[len("ours+"):] + "`). Same runs, same shapes, same "
+          "preparation; solve seconds are the C1 + C2 stages per shape (median), with the "
+          "other method of the run on the second core.\n")
+        w("| run | ours rate | lbfgs-300 rate | ours mesh | lbfgs-300 mesh | shapes +5 pts "
+          "| shapes -5 pts | ours solves converged | lbfgs-300 solves converged "
+          "| ours C1+C2 s | lbfgs-300 C1+C2 s |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|")
+        for lbl, r in runs:
+            a_, b_ = stats(r["shapes"], "ours"), stats(r["shapes"], LIMITED)
+            up = sum(rate(x, "ours") - rate(x, LIMITED) > 0.05 for x in r["shapes"])
+            down = sum(rate(x, LIMITED) - rate(x, "ours") > 0.05 for x in r["shapes"])
+            ca, cb = converged_counts(r, "ours"), converged_counts(r, LIMITED)
+            conv = lambda c: "-" if c[1] == 0 else f"{c[0]}/{c[1]}"
+            w(f"| {lbl} | {cell(a_)} | {cell(b_)} | {mcell(a_)} | {mcell(b_)} | {up} | {down} "
+              f"| {conv(ca)} | {conv(cb)} | {median(solve_seconds(r, 'ours')):.2f} "
+              f"| {median(solve_seconds(r, LIMITED)):.2f} |")
+        w("")
 
     w("## Targets\n")
     w("| target | measured | met |")

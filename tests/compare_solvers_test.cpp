@@ -228,6 +228,27 @@ TEST_F(CompareSolversCli, SavedProblemsReproduceTheDetectSolves) {
   }
 }
 
+// A solve stopped at its iteration limit is reported, and warned about unless --quiet.
+TEST_F(CompareSolversCli, DetectWarnsWhenASolveStopsAtItsLimit) {
+  const std::string report = dir_->File("limited.json");
+  std::string out, err;
+  const std::string cmd = kCli + " detect --k 24 --set solver.max_iterations=1 --report " +
+                          report + " " + dir_->File("animal.off");
+  const int status = RunCommand(cmd, &out, &err);
+  ASSERT_TRUE(status == 0 || status == 3) << err;
+  EXPECT_NE(err.find("warning: the c1 solve (riemannian-trust-region) did not converge: "
+                     "iteration limit after 1 iterations"),
+            std::string::npos)
+      << err;
+  std::ifstream f(report);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_FALSE(j["solves"]["c1"]["converged"].get<bool>());
+  EXPECT_EQ(j["solves"]["c1"]["termination"], "iteration limit");
+  EXPECT_GT(j["solves"]["c1"]["gradient_norm"].get<double>(), 1e-8);
+  RunCommand(cmd + " --quiet", &out, &err);
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+}
+
 TEST_F(CompareSolversCli, BadInputWritesNoReport) {
   std::string out, err;
   EXPECT_EQ(RunCommand(kCli + " compare-solvers --k 1 --report " + dir_->File("bad.json") + " " +

@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include "pcofm/derivative_check.h"
 #include "pcofm/functional_map.h"
 #include "pcofm/solvers.h"
 
@@ -24,6 +25,13 @@ class PriorTerm : public pcofm::FunctionalMapTerm {
     if (gradient != nullptr) *gradient = 2.0 * E;
     return E.squaredNorm();
   }
+  // Optional: the derivative of the gradient along E (without it the trust region
+  // differentiates the gradient numerically).
+  bool HessianProduct(const Eigen::MatrixXd&, const Eigen::MatrixXd& E,
+                      Eigen::MatrixXd* product) const override {
+    *product = 2.0 * E;
+    return true;
+  }
 
  private:
   Eigen::MatrixXd P_;
@@ -36,7 +44,7 @@ pcofm::SolverResult SolveWithPrior(const Eigen::MatrixXd& A, const Eigen::Matrix
   problem.AddDescriptorTerm("descriptors", A, B);                    // ||C A - B||^2
   problem.AddLaplacianCommutativity("laplacian", eigenvalues, 0.1);  // 0.1 ||C R - R C||^2
   problem.AddTerm("prior", std::make_shared<PriorTerm>(P), 0.5);     // 0.5 ||C - P||^2
-  pcofm::SolverOptions options;  // ceres-lbfgs on the orthogonal group
+  pcofm::SolverOptions options;  // riemannian-trust-region on the orthogonal group
   return pcofm::OptimizeMap(problem, options);
 }
 // END docs/solvers.md user term
@@ -73,6 +81,12 @@ TEST(UserTerm, DocsExampleSolvesAndReportsTheTerm) {
   dC(2, 5) = h;
   const double fd = (term.Evaluate(C + dC, nullptr) - term.Evaluate(C - dC, nullptr)) / (2 * h);
   EXPECT_NEAR(fd, G(2, 5), 1e-6);
+  // ... and so do its Hessian products (derivative_check.h).
+  const TermDerivativeErrors e = CheckTermDerivatives(term, Eigen::MatrixXd::Identity(k, k));
+  EXPECT_TRUE(e.has_hessian);
+  EXPECT_LT(e.hessian, 1e-7);
+  EXPECT_LT(e.riemannian_hessian, 1e-6);
+  EXPECT_LE(r.gradient_norm, 1e-8);
 }
 
 }  // namespace

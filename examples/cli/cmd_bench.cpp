@@ -255,6 +255,18 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
       r["pairs_p1"] = res.pairs.pairs.size();
       r["voted_p2"] = res.voted_pairs.size();
       r["invariant_set"] = res.invariant_set.points.size();
+      // How each Eq. 6 solve ended (a solve stopped at a limit shows here).
+      json solves = json::object();
+      for (const auto& s : res.solves) {
+        const auto g = s.result.gradient_norm;
+        solves[s.name] = {{"solver", s.result.solver},
+                          {"converged", s.result.converged},
+                          {"termination", s.result.termination},
+                          {"gradient_norm", std::isfinite(g) ? json(g) : json()},
+                          {"iterations", s.result.iterations},
+                          {"seconds", s.result.seconds}};
+      }
+      r["solves"] = solves;
       r["failed"] = false;
     } catch (const std::exception& ex) {
       r["failed"] = true;

@@ -116,11 +116,15 @@ std::vector<SolverType> ParseSolverList(const std::string& list) {
 // Why ceres-trust-region is not run at this size, with the numbers.
 std::string TrustRegionSkipReason(const FunctionalMapProblem& problem) {
   const long long k = problem.k();
-  long long q = 0;
-  for (const auto& t : problem.terms())
+  long long q = 0, square = 0;  // linear columns, k x k residual blocks
+  for (const auto& t : problem.terms()) {
+    if (t.weight == 0.0) continue;
     if (const auto* lin = dynamic_cast<const LinearTerm*>(t.term.get()))
       q += lin->num_stored_columns();
-  const long long rows = k * q + k * k * (problem.num_terms() - 1);
+    else
+      ++square;
+  }
+  const long long rows = k * q + k * k * square;
   const double gigabytes = 8.0 * static_cast<double>(rows) * static_cast<double>(k * k) / 1e9;
   char buffer[320];
   std::snprintf(buffer, sizeof buffer,

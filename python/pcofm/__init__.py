@@ -224,7 +224,8 @@ def detect_symmetry(V, F=None, options=None, progress=None, input_path="", **key
 
 
 def optimize_map(A, B, eigenvalues, descriptor_weight=1.0, laplacian_weight=0.1,
-                 regions=None, region_weight=1.0, solver="ceres-lbfgs", **solve_options):
+                 regions=None, region_weight=1.0, solver="riemannian-trust-region",
+                 **solve_options):
     """Solves Eq. 6, min ||C A - B||^2 + lambda ||C R - R C||^2 s.t. C^T C = I.
 
     A, B: k x q coefficient columns (C A ~ B); eigenvalues: k (R = diag; the
@@ -237,7 +238,8 @@ def optimize_map(A, B, eigenvalues, descriptor_weight=1.0, laplacian_weight=0.1,
 
     Returns (C, stats): C k x k; stats a dict with objective,
     orthogonality_error, determinant, iterations, seconds, termination,
-    converged, solver and the per-term breakdown.
+    converged, gradient_norm (the relative Riemannian gradient at C; NaN for
+    ls, ir and zoomout), solver and the per-term breakdown.
     """
     import numpy as _np
     a = _np.asarray(A)

@@ -40,6 +40,11 @@ py::tuple SolveResult(const SolverResult& r) {
   stats["seconds"] = r.seconds;
   stats["termination"] = r.termination;
   stats["converged"] = r.converged;
+  // Relative Riemannian gradient norm; NaN for ls, ir and zoomout (C not on O(k)).
+  stats["gradient_norm"] = r.gradient_norm;
+  stats["initial_gradient_norm"] = r.initial_gradient_norm;
+  stats["inner_iterations"] = r.inner_iterations;
+  stats["hessian_products"] = r.hessian_products;
   stats["breakdown"] = BreakdownList(r.breakdown);
   return py::make_tuple(ToNumpy(r.C), stats);
 }
@@ -161,7 +166,8 @@ void BindMaps(py::module_& m) {
           },
           py::arg("C"), "Every term's value at C: [{name, kind, weight, value, weighted}].")
       .def("truncated", &FunctionalMapProblem::Truncated, py::arg("k0"))
-      .def("solve", &Solve, py::arg("solver") = "ceres-lbfgs", py::arg("start") = py::none(),
+      .def("solve", &Solve, py::arg("solver") = SolverName(SolverOptions{}.solver),
+           py::arg("start") = py::none(),
            py::arg("basis") = py::none(), py::arg("determinant") = 0,
            py::arg("max_iterations") = SolverOptions{}.max_iterations,
            py::arg("gradient_tolerance") = SolverOptions{}.gradient_tolerance,
@@ -172,8 +178,10 @@ void BindMaps(py::module_& m) {
            py::arg("zoomout_step") = ZoomOutOptions{}.step,
            py::arg("icp_iterations") = IcpOptions{}.iterations, py::arg("num_samples") = 0,
            py::arg("verbose") = false,
-           "Minimises the problem (OptimizeMap); returns (C, stats). Solvers: ceres-lbfgs,\n"
-           "ceres-trust-region, wen-yin, ls, ir, zoomout (ir and zoomout need basis=).")
+           "Minimises the problem (OptimizeMap); returns (C, stats). Solvers:\n"
+           "riemannian-trust-region (default), ceres-lbfgs, ceres-trust-region, wen-yin, ls,\n"
+           "ir, zoomout (ir and zoomout need basis=). stats: objective, converged,\n"
+           "termination, gradient_norm (relative Riemannian), iterations, seconds, ...")
       .def("__repr__", [](const FunctionalMapProblem& p) {
         std::string s = "<pcofm.FunctionalMapProblem k=" + std::to_string(p.k()) + " terms=[";
         for (const auto& n : p.TermNames()) s += (s.back() == '[' ? "" : ", ") + n;

@@ -122,7 +122,8 @@ def test_functional_map_round_trip(animal):
     assert np.mean(back == T) > 0.5
 
 
-@pytest.mark.parametrize("solver", ["ceres-lbfgs", "wen-yin", "ls", "ceres-trust-region"])
+@pytest.mark.parametrize("solver", ["riemannian-trust-region", "ceres-lbfgs", "wen-yin", "ls",
+                                    "ceres-trust-region"])
 def test_optimize_map_recovers_the_true_map(animal, solver):
     basis, C = true_map(animal, k=12)
     C = pcofm.project_to_orthogonal(C)
@@ -132,8 +133,16 @@ def test_optimize_map_recovers_the_true_map(animal, solver):
     assert stats["solver"] == solver
     assert np.abs(C_hat - C).max() < 1e-4, stats
     assert stats["objective"] < 1e-6
+    assert stats["converged"], stats["termination"]
     if solver != "ls":
         assert stats["orthogonality_error"] < 1e-8
+        assert stats["gradient_norm"] <= 1e-6, stats
+    else:
+        assert np.isnan(stats["gradient_norm"])  # not on O(k)
+    if solver == "riemannian-trust-region":
+        assert stats["gradient_norm"] <= 1e-8
+        assert stats["termination"] == "gradient tolerance"
+        assert stats["hessian_products"] >= stats["inner_iterations"] > 0
     assert [t["name"] for t in stats["breakdown"]] == ["descriptors", "laplacian"]
 
 

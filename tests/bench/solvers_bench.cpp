@@ -78,14 +78,25 @@ void RunSolver(benchmark::State& state, SolverType type) {
   state.counters["objective"] = r.objective;
   state.counters["iterations"] = r.iterations;
   state.counters["orth_error"] = r.orthogonality_error;
+  state.counters["gradient"] = r.gradient_norm;
+  state.counters["inner"] = r.inner_iterations;
   state.SetLabel(r.termination);
 }
 
+void BM_RiemannianTrustRegion(benchmark::State& s) {
+  RunSolver(s, SolverType::kRiemannianTrustRegion);
+}
 void BM_CeresLbfgs(benchmark::State& s) { RunSolver(s, SolverType::kCeresLbfgs); }
 void BM_WenYin(benchmark::State& s) { RunSolver(s, SolverType::kWenYin); }
 void BM_LeastSquares(benchmark::State& s) { RunSolver(s, SolverType::kLeastSquares); }
 void BM_CeresTrustRegion(benchmark::State& s) { RunSolver(s, SolverType::kCeresTrustRegion); }
 
+BENCHMARK(BM_RiemannianTrustRegion)
+    ->Args({100, 300})
+    ->Args({50, 300})
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 BENCHMARK(BM_CeresLbfgs)
     ->Args({100, 300})
     ->Args({50, 300})
