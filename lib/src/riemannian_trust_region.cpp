@@ -143,8 +143,8 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
 
   RunInfo out;
   double f = model.SetPoint(start);
-  const double g0 = model.gradient_norm();
-  out.initial_gradient_norm = g0;
+  out.initial_gradient_norm = model.gradient_norm();
+  const double g0 = GradientReference(problem, model.gradient_norm());
   // The folded form's constants (tr Q + c) are large next to f's changes near the
   // optimum: the ratio rho is regularised at that rounding level (as in Manopt).
   const QuadraticForm& q = problem.quadratic_part();
@@ -214,7 +214,9 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
       out.termination = Termination::kStepTolerance;
       break;
     }
-    if (accept && step <= o.parameter_tolerance * std::sqrt(double(k))) {
+    // (An accepted point that meets the gradient test is reported as such, above.)
+    if (accept && step <= o.parameter_tolerance * std::sqrt(double(k)) &&
+        relative(model.gradient_norm()) > o.gradient_tolerance) {
       out.termination = Termination::kStepTolerance;
       break;
     }

@@ -162,6 +162,17 @@ double RiemannianGradientNorm(const FunctionalMapProblem& problem, const Eigen::
   return 0.5 * (M - M.transpose()).norm();
 }
 
+}  // namespace
+
+double internal::GradientReference(const FunctionalMapProblem& problem, double g0) {
+  const QuadraticForm& q = problem.quadratic_part();
+  const double gamma = 2.0 * (q.Q.norm() + q.L.norm() + q.W.norm());
+  return std::max(g0, 1e-6 * gamma);
+}
+
+namespace {
+using internal::GradientReference;
+
 // The chart scales s_m = 1 / sqrt(h_m) of LbfgsChart::kDiagonal: h the diagonal of the
 // Riemannian Hessian at the start in the skew basis (|h| clamped at 1e-6 of its largest),
 // normalised so that the start's gradient has the same norm in both charts.
@@ -243,11 +254,11 @@ RunInfo CeresLbfgs(Objective f, const Eigen::MatrixXd& start, const SolverOption
                    bool on_manifold, Clock::time_point t0 = Clock::now()) {
   const int k = f.problem->k();
   const double below = o.trust_region.precondition_below;
-  if (!on_manifold || o.lbfgs_chart != LbfgsChart::kDiagonal || k < 2 ||
-      below <= o.gradient_tolerance)
-    return CeresLbfgsRun(f, start, o, on_manifold, {}, o.gradient_tolerance, -1, o.max_iterations,
-                         t0);
-  const double g0 = RiemannianGradientNorm(*f.problem, start);
+  if (!on_manifold)
+    return CeresLbfgsRun(f, start, o, false, {}, o.gradient_tolerance, -1, o.max_iterations, t0);
+  const double g0 = GradientReference(*f.problem, RiemannianGradientNorm(*f.problem, start));
+  if (o.lbfgs_chart != LbfgsChart::kDiagonal || k < 2 || below <= o.gradient_tolerance)
+    return CeresLbfgsRun(f, start, o, true, {}, o.gradient_tolerance, g0, o.max_iterations, t0);
   RunInfo first = CeresLbfgsRun(f, start, o, true, {}, below, g0, o.max_iterations, t0);
   if (first.termination != Termination::kGradientTolerance) return first;
   const int left = o.max_iterations - first.iterations;
@@ -336,7 +347,7 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   };
   Eigen::MatrixXd K = skew_part(X, G);
   double gnorm = K.norm();
-  const double g0 = gnorm;
+  const double g0 = GradientReference(*f.problem, gnorm);
   Eigen::MatrixXd dtX = 2.0 * X * K, dtXP;
   double tau = w.initial_step;
   double Qref = 1.0, Cval = F;
@@ -344,7 +355,7 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   Eigen::VectorXd d(manifold.TangentSize());
   RunInfo out;
   out.termination = Termination::kIterationLimit;
-  out.initial_gradient_norm = g0;
+  out.initial_gradient_norm = gnorm;
   bool done = false;
   if (!(gnorm > o.gradient_tolerance * g0) || g0 == 0.0) {
     out.termination = Termination::kGradientTolerance;
@@ -655,7 +666,8 @@ SolverResult Finish(const FunctionalMapProblem& problem, SolverType type, RunInf
                                   : run.initial_gradient_norm;
     if (std::isnan(run.gradient_norm)) {
       const double g = RiemannianGradientNorm(problem, r.C);
-      r.gradient_norm = r.initial_gradient_norm > 0 ? g / r.initial_gradient_norm : 0.0;
+      const double ref = internal::GradientReference(problem, r.initial_gradient_norm);
+      r.gradient_norm = ref > 0 ? g / ref : 0.0;
     } else {
       r.gradient_norm = run.gradient_norm;
     }

@@ -50,11 +50,14 @@
 // U diag(1, ..., 1, -1) V^T if the sign is wrong).
 //
 // Stopping (the iterative solvers):
-//   ||grad_R f(C)||_F <= gradient_tolerance * ||grad_R f(C_0)||_F   (relative), or
+//   ||grad_R f(C)||_F <= gradient_tolerance * g_ref   (relative), or
 //   |f_t - f_{t-1}| <= function_tolerance * f_{t-1} (not riemannian-trust-region), or
 //   ||C_t - C_{t-1}||_F <= parameter_tolerance * (||C_t||_F + parameter_tolerance)
 //     (riemannian-trust-region: a rejected step's radius below parameter_tolerance sqrt(k)), or
 //   max_iterations, or max_seconds.
+// g_ref = max(||grad_R f(C_0)||_F, 1e-6 Gamma), Gamma = 2 (||Q||_F + ||L||_F + ||W||_F)
+// the scale of the folded quadratic form's gradient: the floor only matters for a start
+// that is already optimal to round-off (it would otherwise ask for a drop below rounding).
 // grad_R f(C) = C skewpart(C^T dF/dC) is the Riemannian gradient in the Frobenius
 // metric. Wen-Yin and the trust region measure it exactly; the Ceres solvers stop on
 // Ceres's IterationSummary::gradient_norm = ||C - Plus(C, -g)||_F with g the tangent
@@ -219,7 +222,7 @@ struct SolverOptions {
   SolverType solver = SolverType::kRiemannianTrustRegion;
 
   int max_iterations = 2000;
-  double gradient_tolerance = 1e-8;  // relative to the start's Riemannian gradient norm
+  double gradient_tolerance = 1e-8;  // relative to g_ref (the start's gradient norm, above)
   double function_tolerance = 1e-12;
   double parameter_tolerance = 1e-12;
   double max_seconds = 1e9;
@@ -262,7 +265,7 @@ struct SolverResult {
   std::string termination;  // TerminationName(termination_type), plus details for zoomout
   bool converged = false;   // IsConverged(termination_type)
   // Riemannian gradient norms ||skewpart(C^T G)||_F (the gradient of f on O(k)): at the
-  // start, and at C relative to it. For the constrained solvers; NaN for ls, ir and
+  // start, and at C relative to g_ref (above). For the constrained solvers; NaN for ls, ir and
   // zoomout, whose C is not a point of O(k) (ir's is, but it does not minimise f).
   double initial_gradient_norm = 0.0;
   double gradient_norm = 0.0;
