@@ -118,7 +118,7 @@ def ref(v):
 # row on U, a column beside ours on TOSCA Kim and SCAPE).
 LIMITED = ("ours+solver.name=ceres-lbfgs+solver.max_iterations=300+solver.start_iterations=0"
            "+solver.lbfgs_chart=orthonormal")
-LABELS = {LIMITED: "ours, lbfgs-300"}
+LABELS = {LIMITED: "ours (lbfgs-300)"}
 
 
 def label(m):
@@ -284,7 +284,7 @@ def main():
         for m in abl:
             st = stats(tu["shapes"], m)
             what = ABLATION.get(m[len("ours+"):], "")
-            w(f"| {m} | {what} | {cell(st)} | {mcell(st)} | {st[0] - base[0]:+.1f} |")
+            w(f"| {label(m)} | {what} | {cell(st)} | {mcell(st)} | {st[0] - base[0]:+.1f} |")
         w("")
     if tk:
         w("## Table 3: TOSCA with Kim et al.'s ground truth (gorilla included)\n")
@@ -312,7 +312,7 @@ def main():
     if runs:
         w("## Eq. 6 solved to convergence, beside the 300-iteration limit\n")
         w("`ours` solves C1 and C2 with `riemannian-trust-region` to a relative Riemannian "
-          "gradient of 1e-8; `ours, lbfgs-300` is the default until December 2026 "
+          "gradient of 1e-8; `ours (lbfgs-300)` is the default until December 2026 "
           "(ceres-lbfgs stopped at 300 iterations, from the row-solve start, "
           "`--methods ours+" + LIMITED[len("ours+"):] + "`). Same runs, same shapes, same "
           "preparation; solve seconds are the C1 + C2 stages per shape (median), with the "
@@ -352,14 +352,14 @@ def main():
       "is the steadier figure.\n")
     w("| run | shapes | methods | wall clock | CPU (user) | ours per shape, median | ours, sum over shapes |")
     w("|---|---|---|---|---|---|---|")
-    for label, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
+    for lbl, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
         if not res:
             continue
         wc = wall_clock(res)
         t = times(res, "ours")
         wcs = "-" if not wc else f"{wc[0] / 60:.1f} min"
         cpu = "-" if not wc or wc[1] is None else f"{wc[1] / 60:.1f} min"
-        w(f"| {label} | {len(res['shapes'])} | {', '.join(res['methods'])} | {wcs} | {cpu} | "
+        w(f"| {lbl} | {len(res['shapes'])} | {', '.join(label(m) for m in res['methods'])} | {wcs} | {cpu} | "
           f"{median(t):.1f} s | {sum(t) / 60:.1f} min |")
     w("\nThe paper reports 67.1 min for all TOSCA shapes with its MATLAB implementation, and "
       "365.5 min for Blended Intrinsic Maps (C++). `ours, sum over shapes` is the time one "
@@ -367,11 +367,11 @@ def main():
       "with `--jobs 2` the wall clock of a one-method run is about half of it.\n")
 
     w("## Error curves\n")
-    for label, res, nm in (("TOSCA U", tu, "tosca_u"), ("TOSCA Kim", tk, "tosca_kim"),
+    for lbl, res, nm in (("TOSCA U", tu, "tosca_u"), ("TOSCA Kim", tk, "tosca_kim"),
                            ("SCAPE Kim", sk, "scape_kim")):
         if res:
             p = curves(res, a.img, nm)
-            w(f"![{label}]({os.path.relpath(p, docs)})\n")
+            w(f"![{lbl}]({os.path.relpath(p, docs)})\n")
 
     w("## Where it fails\n")
     fail_png = os.path.join(a.img, "failures_tosca_u.png")
@@ -380,11 +380,11 @@ def main():
                         "--data-dir", a.data_dir, "--out", fail_png], check=True,
                        stdout=subprocess.DEVNULL)
         w(f"![the four lowest TOSCA U shapes]({os.path.relpath(fail_png, docs)})\n")
-    for label, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
+    for lbl, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
         if not res:
             continue
         f = failures(res, "ours")
-        w(f"- {label}: " + ("none below 75%." if not f else "; ".join(f) + "."))
+        w(f"- {lbl}: " + ("none below 75%." if not f else "; ".join(f) + "."))
     w("")
     w("The causes, and what addresses them, are discussed in "
       "[docs/pipeline.md](pipeline.md#where-it-fails-and-why).\n")

@@ -20,6 +20,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+def short_name(method):
+    """A legend label: the solver override of make_results.py's LIMITED method by name,
+    other long override lists cut."""
+    if method.startswith("ours+solver.name=ceres-lbfgs+solver.max_iterations=300"):
+        return "ours, lbfgs-300"
+    return method if len(method) <= 40 else method[:37] + "..."
+
+
 def curves(shapes, methods, max_error):
     xs = np.linspace(0.0, max_error, 401)
     out = {}
@@ -42,7 +50,7 @@ def curves(shapes, methods, max_error):
 def draw(path, title, data):
     fig, ax = plt.subplots(figsize=(5.5, 4.0), dpi=120)
     for m, (xs, ys) in data.items():
-        ax.plot(xs, ys, label=f"{m} ({ys[np.searchsorted(xs, 1.0)]:.3f} at 1)")
+        ax.plot(xs, ys, label=f"{short_name(m)} ({ys[np.searchsorted(xs, 1.0)]:.3f} at 1)")
     ax.axvline(1.0, color="grey", lw=0.8, ls="--")
     ax.set_xlabel("geodesic error / eps")
     ax.set_ylabel("fraction of ground-truth points")

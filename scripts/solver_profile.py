@@ -183,7 +183,7 @@ def main():
     ax.set_xlabel("tau (time / fastest solver's time)")
     ax.set_ylabel("fraction of instances solved")
     ax.set_ylim(0, 1.02)
-    ax.set_title(f"{title}: {n} instances, f within {args.tolerance:g} of the best")
+    ax.set_title(f"{title}: {n} instances,\nsolved = f within {args.tolerance:g} of the best", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="lower right")
     fig.tight_layout()

@@ -1,4 +1,5 @@
 // pcofm detect MESH: the whole pipeline, with its outputs.
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "pcofm/error.h"
 #include "pcofm/evaluation.h"
 #include "pcofm/mesh_io.h"
+#include "pcofm/npy.h"
 #include "pcofm/options.h"
 #include "pcofm/pipeline.h"
 #include "pcofm/problem_io.h"
@@ -22,7 +24,7 @@ namespace {
 
 const char kUsage[] =
     R"(usage: pcofm detect MESH [--out-map FILE] [--out-ply FILE] [--out-pairs FILE]
-                    [--report FILE.json] [--save-problems DIR] [--solver NAME]
+                    [--out-fmap FILE] [--out-fmap-c1 FILE] [--report FILE.json] [--save-problems DIR] [--solver NAME]
                     [--no-voting] [--k N]
                     [--options FILE] [--set NAME=VALUE]... [--quiet]
 
@@ -35,6 +37,12 @@ outputs (each written atomically; none is written if the run fails):
                      hue, the two halves differ in lightness (MeshLab shows it)
   --out-pairs FILE   the symmetric point pairs: lines "P1 a b" (a == b for a
                      stationary point) and "P2 a b" (the voted pairs)
+  --out-fmap FILE    the functional map C2 (k x k; after ZoomOut if it ran): .npy
+                     (float64, numpy.load reads it), otherwise text, one row per
+                     line, 17 significant digits. C takes the coefficients of f in
+                     the mass-normalised Laplacian eigenbasis of the cleaned mesh
+                     (pcofm spectrum) to those of f o T^-1
+  --out-fmap-c1 FILE the same for C1 (step 1.4)
   --report FILE      JSON: input, options, every stage's seconds, counts,
                      thresholds, objective, orthogonality error, confidence, path,
                      "solves" (per Eq. 6 solve: converged, termination,
@@ -63,6 +71,23 @@ the outputs are still written, but do not trust the map); 1 bad input or option
 (one line on stderr, no output written); 2 usage.
 )";
 
+// C as .npy (by extension, case-insensitive) or as text rows.
+void SaveFunctionalMap(const std::string& path, const Eigen::MatrixXd& C) {
+  std::string lower = path;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower.size() >= 4 && lower.compare(lower.size() - 4, 4, ".npy") == 0) {
+    SaveNpy(path, C);
+    return;
+  }
+  WriteFileAtomically(path, [&](std::ostream& os) {
+    os.precision(17);
+    for (int i = 0; i < C.rows(); ++i) {
+      for (int j = 0; j < C.cols(); ++j) os << (j ? " " : "") << C(i, j);
+      os << '\n';
+    }
+  });
+}
+
 int RunDetect(const std::vector<std::string>& args) {
   ArgParser p("detect", args);
   const bool quiet = p.Flag("--quiet");
@@ -71,6 +96,8 @@ int RunDetect(const std::vector<std::string>& args) {
   const std::string out_map = p.Value("--out-map", "");
   const std::string out_ply = p.Value("--out-ply", "");
   const std::string out_pairs = p.Value("--out-pairs", "");
+  const std::string out_fmap = p.Value("--out-fmap", "");
+  const std::string out_fmap_c1 = p.Value("--out-fmap-c1", "");
   const std::string report = p.Value("--report", "");
   const std::string save_problems = p.Value("--save-problems", "");
   const std::string options_file = p.Value("--options", "");
@@ -173,6 +200,11 @@ int RunDetect(const std::vector<std::string>& args) {
         for (const auto& q : result.voted_pairs) os << "P2 " << q.source << ' ' << q.target << '\n';
       });
       written.push_back(out_pairs);
+    }
+    for (const auto& [file, C] : {std::pair{&out_fmap, &result.C2}, {&out_fmap_c1, &result.C1}}) {
+      if (file->empty()) continue;
+      SaveFunctionalMap(*file, *C);
+      written.push_back(*file);
     }
     // The total includes loading and writing.
     for (auto& s : result.timings)

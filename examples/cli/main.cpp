@@ -1,9 +1,13 @@
 // pcofm: command-line front end. Subcommands live in cmd_*.cpp.
 #include <glog/logging.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "args.h"
 #include "command.h"
@@ -31,15 +35,40 @@ void PrintHelp(std::ostream& os) {
   for (const auto& [name, cmd] : pcofm::cli::CommandRegistry())
     os << "  " << name << std::string(name.size() < 18 ? 18 - name.size() : 1, ' ') << cmd.summary
        << "\n";
-  os << "\n`pcofm COMMAND --help` describes one command.\n";
+  os << "\n`pcofm COMMAND --help` describes one command.\n"
+        "\nglobal options (anywhere on the line):\n"
+        "  -v, --verbose      library log lines on stderr (glog INFO and VLOG(1): basis,\n"
+        "                     loading, clean-up); -vv also every solver iteration.\n"
+        "                     PCOFM_VERBOSE=1 or 2 does the same\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Verbosity: -v / --verbose (1), -vv (2), or PCOFM_VERBOSE=N; the flags are taken
+  // out of the arguments wherever they are. 0: warnings and errors only; 1: glog INFO
+  // and VLOG(1); 2: also VLOG(2), which the solvers use for every iteration.
+  int verbosity = 0;
+  if (const char* env = std::getenv("PCOFM_VERBOSE")) {
+    const std::string e = env;
+    verbosity = e == "2" ? 2 : (e.empty() || e == "0") ? 0 : 1;
+  }
+  std::vector<char*> kept;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i > 0 && (a == "-v" || a == "--verbose")) {
+      verbosity = std::max(verbosity, 1);
+    } else if (i > 0 && a == "-vv") {
+      verbosity = 2;
+    } else {
+      kept.push_back(argv[i]);
+    }
+  }
+  argc = static_cast<int>(kept.size());
+  argv = kept.data();
   FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 1;  // warnings and up unless PCOFM_VERBOSE is set
-  if (std::getenv("PCOFM_VERBOSE")) FLAGS_minloglevel = 0;
+  FLAGS_minloglevel = verbosity > 0 ? 0 : 1;
+  FLAGS_v = verbosity;
   google::InitGoogleLogging(argv[0]);
 
   using namespace pcofm::cli;

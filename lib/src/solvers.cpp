@@ -678,10 +678,13 @@ SolverResult Finish(const FunctionalMapProblem& problem, SolverType type, RunInf
   return r;
 }
 
-SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& o,
+SolverResult Optimize(const FunctionalMapProblem& problem, const SolverOptions& options,
                       const Eigen::MatrixXd* start) {
   const auto t0 = Clock::now();
-  CheckOptions(o);
+  CheckOptions(options);
+  // glog verbosity 2 (pcofm -vv, PCOFM_VERBOSE=2) turns on the per-iteration lines.
+  SolverOptions o = options;
+  o.verbose = o.verbose || VLOG_IS_ON(2);
   const int k = problem.k();
   if (start != nullptr) {
     if (start->rows() != k || start->cols() != k)

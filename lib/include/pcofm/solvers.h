@@ -248,7 +248,7 @@ struct SolverOptions {
   // ir and zoomout: the eigenbasis the problem lives in (its first k columns are used).
   // Not owned; must outlive the call.
   const Eigenbasis* basis = nullptr;
-  bool verbose = false;  // per-iteration progress via glog (LOG(INFO))
+  bool verbose = false;  // per-iteration progress via glog (LOG(INFO)); also at VLOG level 2
   bool trace = false;    // record SolverResult::trace
 };
 
