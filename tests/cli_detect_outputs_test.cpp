@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "pcofm/mesh_io.h"
 #include "pcofm/npy.h"
 #include "pcofm/shapes.h"
+#include "support/mesh_fixtures.h"
 #include "support/testing.h"
 
 namespace pcofm {
@@ -106,6 +108,105 @@ TEST_F(DetectOutputs, AnUnwritableMapFailsTheRunAndLeavesNoOutput) {
   EXPECT_THAT(err, HasSubstr("missing_dir/c2.npy"));
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   EXPECT_FALSE(std::ifstream(map).good()) << "the vertex map of a failed run was left behind";
+}
+
+// Rows of DIR/summary.csv (header checked, fields split on commas; no quoting in
+// these rows but the error's, which is the last field).
+std::vector<std::vector<std::string>> ReadSummary(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "mesh,status,exit,confidence,seconds,error");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    size_t start = 0;
+    for (int i = 0; i < 5; ++i) {
+      const size_t comma = line.find(',', start);
+      f.push_back(line.substr(start, comma - start));
+      start = comma + 1;
+    }
+    f.push_back(line.substr(start));
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+TEST_F(DetectOutputs, BatchRunsEveryMeshReportsFailuresAndSkipsFinishedOnes) {
+  TempDir in, out;
+  SaveMesh(in.File("b_animal.off"), LoadMesh(dir_->File("animal.off")));
+  SaveMesh(in.File("c_sphere.off"), MakeIcosphere(3, 1.0));
+  {
+    std::ofstream bad(in.File("a_bad.off"));
+    bad << "OFF\n3 1 0\n0 0 0\n1 0 0\n";  // truncated
+  }
+  std::ofstream(in.File("notes.txt")) << "not a mesh\n";  // ignored: not a mesh name
+  const std::string cmd = kCli + " detect " + in.path() + " --out-dir " + out.path() + " --k " +
+                          std::to_string(kK) + " --jobs 2 --quiet";
+  std::string err;
+  EXPECT_EQ(RunCommand(cmd, nullptr, &err), 1) << err;  // one mesh failed
+  EXPECT_THAT(err, HasSubstr("a_bad.off: truncated"));
+  auto rows = ReadSummary(out.File("summary.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  // Input order (the directory sorted), whatever order the two jobs finished in.
+  EXPECT_THAT(rows[0][0], HasSubstr("a_bad.off"));
+  EXPECT_EQ(rows[0][1], "error");
+  EXPECT_EQ(rows[0][2], "1");
+  EXPECT_THAT(rows[0][5], HasSubstr("truncated"));
+  EXPECT_FALSE(Exists(out.File("a_bad.map")));
+  EXPECT_FALSE(Exists(out.File("a_bad.json")));
+  EXPECT_THAT(rows[1][0], HasSubstr("b_animal.off"));
+  EXPECT_EQ(rows[1][1], "ok");
+  EXPECT_EQ(rows[1][2], "0");
+  EXPECT_GT(std::stod(rows[1][3]), 0.5);
+  EXPECT_THAT(rows[2][0], HasSubstr("c_sphere.off"));
+  EXPECT_TRUE(rows[2][1] == "ok" || rows[2][1] == "no_symmetry") << rows[2][1];
+  EXPECT_EQ(rows[2][2], rows[2][1] == "ok" ? "0" : "3");
+  for (const char* stem : {"b_animal", "c_sphere"}) {
+    EXPECT_TRUE(Exists(out.File(std::string(stem) + ".map"))) << stem;
+    EXPECT_TRUE(Exists(out.File(std::string(stem) + ".json"))) << stem;
+  }
+  // The map is the one a single run writes.
+  ASSERT_TRUE(RunCommand(kCli + " detect " + in.File("b_animal.off") + " --quiet --k " +
+                             std::to_string(kK) + " --out-map " + out.File("single.map"),
+                         nullptr, &err) == 0)
+      << err;
+  EXPECT_EQ(testing::ReadFile(out.File("single.map")), testing::ReadFile(out.File("b_animal.map")));
+
+  // Again: the finished meshes are skipped (their rows keep the confidence), the
+  // failed one is tried again.
+  EXPECT_EQ(RunCommand(cmd, nullptr, &err), 1) << err;
+  rows = ReadSummary(out.File("summary.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0][1], "error");
+  EXPECT_EQ(rows[1][1], "skipped");
+  EXPECT_EQ(rows[1][2], "0");
+  EXPECT_GT(std::stod(rows[1][3]), 0.5);
+  EXPECT_EQ(rows[2][1], "skipped");
+}
+
+TEST_F(DetectOutputs, BatchRefusesCollidingNamesAndPerFileOutputs) {
+  TempDir a, b, out;
+  SaveMesh(a.File("m.off"), MakeIcosphere(1, 1.0));
+  SaveMesh(b.File("m.off.xz"), MakeIcosphere(1, 1.0));
+  std::string err;
+  EXPECT_EQ(RunCommand(kCli + " detect " + a.File("m.off") + " " + b.File("m.off.xz") +
+                           " --out-dir " + out.path(),
+                       nullptr, &err),
+            1);
+  EXPECT_THAT(err, HasSubstr("same name"));
+  EXPECT_FALSE(Exists(out.File("summary.csv")));
+  EXPECT_EQ(
+      RunCommand(kCli + " detect " + a.File("m.off") + " " + b.File("m.off.xz"), nullptr, &err), 2);
+  EXPECT_THAT(err, HasSubstr("--out-dir"));
+  EXPECT_EQ(RunCommand(kCli + " detect " + a.File("m.off") + " --out-dir " + out.path() +
+                           " --out-map " + out.File("x.map"),
+                       nullptr, &err),
+            2);
+  EXPECT_EQ(RunCommand(kCli + " detect " + a.File("m.off") + " --jobs 2", nullptr, &err), 2);
+  EXPECT_THAT(err, HasSubstr("--jobs needs --out-dir"));
 }
 
 TEST(Verbose, FlagsAnywhereTurnOnTheLibraryLog) {

@@ -1,10 +1,21 @@
-// pcofm detect MESH: the whole pipeline, with its outputs.
+// pcofm detect MESH: the whole pipeline, with its outputs; several meshes with --out-dir.
+#include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <map>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "args.h"
 #include "command.h"
@@ -24,9 +35,11 @@ namespace {
 
 const char kUsage[] =
     R"(usage: pcofm detect MESH [--out-map FILE] [--out-ply FILE] [--out-pairs FILE]
-                    [--out-fmap FILE] [--out-fmap-c1 FILE] [--report FILE.json] [--save-problems DIR] [--solver NAME]
-                    [--no-voting] [--k N]
+                    [--out-fmap FILE] [--out-fmap-c1 FILE] [--report FILE.json]
+                    [--save-problems DIR] [--solver NAME] [--no-voting] [--k N]
                     [--options FILE] [--set NAME=VALUE]... [--quiet]
+       pcofm detect MESH|DIR... [--list FILE] --out-dir DIR [--jobs N] [--ply]
+                    [--force] [options as above]
 
 Finds the global intrinsic reflectional symmetry of MESH (.off, .obj, .ply,
 .stl, optionally .xz-compressed; "-" reads standard input with --format).
@@ -48,7 +61,21 @@ outputs (each written atomically; none is written if the run fails):
                      "solves" (per Eq. 6 solve: converged, termination,
                      gradient_norm, iterations, seconds)
   --save-problems DIR  every Eq. 6 instance the run solved, as DIR/c1, DIR/c2
-                     (problem_io.h; re-solve with pcofm compare-solvers --problem)
+                     (problem_io.h; re-solve with pcofm compare-solvers DIR/c1)
+batch (several meshes, a directory of meshes, or --list; needs --out-dir):
+  --out-dir DIR      writes DIR/<stem>.map and DIR/<stem>.json (the report) per
+                     mesh, DIR/<stem>.ply with --ply, and DIR/summary.csv: one
+                     row per mesh (mesh, status, exit, confidence, seconds, error),
+                     in input order. A mesh that fails gets its error in the
+                     summary and no outputs; the others still run
+  --list FILE        more inputs, one path per line (blank lines and # comments
+                     skipped; relative paths are relative to FILE's directory)
+  --jobs N           meshes processed at once (default 1; each uses --threads)
+  --force            redo meshes whose .map and .json are already in DIR
+                     (without it they are skipped, "skipped" in the summary)
+  --ply              also the coloured mesh, DIR/<stem>.ply
+  exit status: 0 all found; 3 none failed but some have no reliable symmetry;
+  1 some failed (their errors are in the summary and on stderr)
 options:
   --solver NAME      riemannian-trust-region (default), ceres-lbfgs,
                      ceres-trust-region, wen-yin, ls, ir, zoomout
@@ -88,18 +115,325 @@ void SaveFunctionalMap(const std::string& path, const Eigen::MatrixXd& C) {
   });
 }
 
+// Where one run writes; an empty path is not written.
+struct Outputs {
+  std::string map, ply, pairs, fmap, fmap_c1, report, save_problems;
+};
+
+struct OneResult {
+  int exit = kExitOk;
+  double confidence = 0;
+  double seconds = 0;
+};
+
+// One mesh: load, detect, write the outputs. Each file is written atomically; if one
+// fails, those already written are removed, so a failed run leaves no output behind.
+// progress: stage lines on stderr; quiet: no closing lines (repairs are still printed).
+OneResult DetectOne(const std::string& path, const LoadOptions& load, DetectOptions options,
+                    const Outputs& out, bool progress, bool quiet) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const Mesh mesh = LoadMesh(path, load);
+  const double t_load = elapsed();
+  if (progress)
+    std::fprintf(stderr, "pcofm: %s: %d vertices, %d faces (load %.2f s)\n", path.c_str(),
+                 mesh.num_vertices(), mesh.num_faces(), t_load);
+  if (progress)
+    options.progress = [&](const std::string& stage, double seconds) {
+      std::fprintf(stderr, "pcofm: [%6.2f s] %-22s %7.3f s\n", elapsed(), stage.c_str(), seconds);
+    };
+  SymmetryResult result;
+  try {
+    result = DetectSymmetry(mesh, options);
+  } catch (const Error& e) {
+    // Name the file: "m.off: 3 non-manifold edges", "m.off: k: must be ...".
+    throw Error(path, e.subject() == "mesh" ? e.problem() : e.what());
+  }
+  options.progress = nullptr;
+  result.timings.insert(result.timings.begin(), {"load", t_load});
+  // What clean-up changed is printed even with --quiet: it is about the input.
+  for (const std::string& r : result.repairs)
+    std::fprintf(stderr, "pcofm: %s: repaired: %s\n", path.c_str(), r.c_str());
+
+  ReportInput input{path, mesh.num_vertices(), mesh.num_faces()};
+  std::vector<std::string> written;
+  try {
+    if (!out.map.empty()) {
+      SaveVertexMap(out.map, result.vertex_map);
+      written.push_back(out.map);
+    }
+    if (!out.ply.empty()) {
+      SaveMesh(out.ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
+      written.push_back(out.ply);
+    }
+    if (!out.pairs.empty()) {
+      WriteFileAtomically(out.pairs, [&](std::ostream& os) {
+        os << "# pcofm symmetric pairs: set source target (0-based vertex indices)\n";
+        for (const auto& [a, b] : result.pairs.pairs) os << "P1 " << a << ' ' << b << '\n';
+        for (int v : result.pairs.stationary) os << "P1 " << v << ' ' << v << '\n';
+        for (const auto& q : result.voted_pairs) os << "P2 " << q.source << ' ' << q.target << '\n';
+      });
+      written.push_back(out.pairs);
+    }
+    for (const auto& [file, C] : {std::pair{&out.fmap, &result.C2}, {&out.fmap_c1, &result.C1}}) {
+      if (file->empty()) continue;
+      SaveFunctionalMap(*file, *C);
+      written.push_back(*file);
+    }
+    // The total includes loading and writing.
+    for (auto& s : result.timings)
+      if (s.name == "total") s.seconds = elapsed();
+    if (!out.report.empty()) {
+      WriteFileAtomically(out.report, [&](std::ostream& os) {
+        os << SymmetryReportJson(result, options, input) << '\n';
+      });
+      written.push_back(out.report);
+    }
+    if (!out.save_problems.empty())
+      for (const SolveRecord& s : result.solves)
+        SaveProblem(*s.problem, out.save_problems + "/" + s.name,
+                    s.start.size() ? &s.start : nullptr);
+  } catch (...) {
+    for (const std::string& w : written) std::remove(w.c_str());
+    throw;
+  }
+  if (!quiet) {
+    for (const SolveRecord& s : result.solves) {
+      const SolverResult& r = s.result;
+      if (r.converged) continue;
+      std::fprintf(stderr,
+                   "pcofm: %s: warning: the %s solve (%s) did not converge: %s after %d "
+                   "iterations, relative gradient %.1e; the map depends on that limit\n",
+                   path.c_str(), s.name.c_str(), r.solver.c_str(), r.termination.c_str(),
+                   r.iterations, r.gradient_norm);
+    }
+  }
+  if (progress)
+    std::fprintf(
+        stderr, "pcofm: %s: path %s, |V| %zu, |P1| %zu, |P2| %zu, confidence %.2f, %.2f s total\n",
+        path.c_str(), result.path.c_str(), result.invariant_set.points.size(),
+        result.pairs.pairs.size(), result.voted_pairs.size(), result.confidence, elapsed());
+  OneResult one;
+  one.confidence = result.confidence;
+  one.seconds = elapsed();
+  one.exit = result.reliable ? kExitOk : kExitNoSymmetry;
+  return one;
+}
+
+// ---- batch mode ------------------------------------------------------------------
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The file name without directories, ".xz" and the mesh extension.
+std::string Stem(const std::string& path) {
+  std::string name = std::filesystem::path(path).filename().string();
+  if (EndsWith(Lower(name), ".xz")) name.resize(name.size() - 3);
+  const auto dot = name.rfind('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+bool IsMeshName(const std::string& path) {
+  std::string name = Lower(std::filesystem::path(path).filename().string());
+  if (EndsWith(name, ".xz")) name.resize(name.size() - 3);
+  for (const char* ext : {".off", ".obj", ".ply", ".stl"})
+    if (EndsWith(name, ext)) return true;
+  return false;
+}
+
+// Positional inputs (files, or directories: their mesh files, sorted) and the lines
+// of --list, in order.
+std::vector<std::string> ExpandInputs(const std::vector<std::string>& positional,
+                                      const std::string& list_file) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> inputs;
+  for (const std::string& p : positional) {
+    std::error_code ec;
+    if (p != "-" && fs::is_directory(p, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::directory_iterator(p, ec))
+        if (e.is_regular_file(ec) && IsMeshName(e.path().string()))
+          found.push_back(e.path().string());
+      if (ec) throw Error(p, "cannot list the directory: " + ec.message());
+      if (found.empty()) throw Error(p, "no mesh files (.off, .obj, .ply, .stl, optionally .xz)");
+      std::sort(found.begin(), found.end());
+      inputs.insert(inputs.end(), found.begin(), found.end());
+    } else {
+      inputs.push_back(p);
+    }
+  }
+  if (!list_file.empty()) {
+    std::ifstream in(list_file);
+    if (!in) throw Error(list_file, "cannot open the list");
+    const fs::path base = fs::path(list_file).parent_path();
+    for (std::string line; std::getline(in, line);) {
+      const auto first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos || line[first] == '#') continue;
+      const auto last = line.find_last_not_of(" \t\r");
+      const std::string entry = line.substr(first, last - first + 1);
+      inputs.push_back(fs::path(entry).is_absolute() || base.empty() ? entry
+                                                                     : (base / entry).string());
+    }
+  }
+  return inputs;
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c == '\n' ? ' ' : c;
+  }
+  return q + "\"";
+}
+
+struct BatchRow {
+  std::string mesh, status = "error", error;
+  int exit = kExitBadInput;
+  double confidence = std::numeric_limits<double>::quiet_NaN(), seconds = 0;
+};
+
+// A finished earlier run: its .map and a report that parses (confidence, reliable).
+bool ReadFinished(const std::string& map, const std::string& report, BatchRow* row) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(map, ec) || !std::filesystem::is_regular_file(report, ec))
+    return false;
+  try {
+    std::ifstream in(report);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    row->confidence = j.at("confidence").get<double>();
+    row->exit = j.at("reliable").get<bool>() ? kExitOk : kExitNoSymmetry;
+    return true;
+  } catch (const std::exception&) {
+    return false;  // unreadable: run it again
+  }
+}
+
+int RunBatch(const std::vector<std::string>& inputs, const LoadOptions& load,
+             const DetectOptions& options, const std::string& out_dir, int jobs, bool force,
+             bool ply, bool quiet) {
+  namespace fs = std::filesystem;
+  if (inputs.empty()) throw Error("detect", "no meshes to process");
+  std::map<std::string, std::string> by_stem;
+  for (const std::string& in : inputs) {
+    if (in == "-") throw Error("-", "standard input cannot be one of several meshes");
+    const auto [it, fresh] = by_stem.emplace(Stem(in), in);
+    if (!fresh)
+      throw Error(in, "has the same name as " + it->second + " (outputs " + out_dir + "/" +
+                          it->first + ".* would collide)");
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir)) throw Error(out_dir, "cannot create the directory");
+  const std::string summary = (fs::path(out_dir) / "summary.csv").string();
+  CheckOutputPath(summary);
+
+  std::vector<BatchRow> rows(inputs.size());
+  std::atomic<size_t> next{0};
+  std::mutex print;
+  size_t finished = 0;
+  auto work = [&] {
+    for (size_t i; (i = next++) < inputs.size();) {
+      BatchRow& row = rows[i];
+      row.mesh = inputs[i];
+      const std::string base = (fs::path(out_dir) / Stem(inputs[i])).string();
+      Outputs out;
+      out.map = base + ".map";
+      out.report = base + ".json";
+      if (ply) out.ply = base + ".ply";
+      const auto t0 = std::chrono::steady_clock::now();
+      if (!force && ReadFinished(out.map, out.report, &row) &&
+          (!ply || fs::is_regular_file(out.ply, ec))) {
+        row.status = "skipped";
+      } else {
+        try {
+          const OneResult r = DetectOne(inputs[i], load, options, out, false, quiet);
+          row.exit = r.exit;
+          row.confidence = r.confidence;
+          row.status = r.exit == kExitOk ? "ok" : "no_symmetry";
+        } catch (const Error& e) {
+          row.error = e.what();
+        } catch (const std::bad_alloc&) {
+          row.error = inputs[i] + ": out of memory";
+        } catch (const std::exception& e) {
+          row.error = inputs[i] + ": " + e.what();
+        }
+      }
+      row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::lock_guard<std::mutex> lock(print);
+      ++finished;
+      if (!row.error.empty()) {
+        std::fprintf(stderr, "pcofm: %s\n", row.error.c_str());
+      } else if (!quiet) {
+        std::fprintf(stderr, "pcofm: [%zu/%zu] %s: %s, confidence %.2f, %.2f s\n", finished,
+                     inputs.size(), inputs[i].c_str(), row.status.c_str(), row.confidence,
+                     row.seconds);
+      }
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(jobs, static_cast<int>(inputs.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  int status = kExitOk, failed = 0, unreliable = 0;
+  for (const BatchRow& r : rows) {
+    if (r.exit == kExitBadInput) ++failed;
+    if (r.exit == kExitNoSymmetry) ++unreliable;
+  }
+  if (failed) {
+    status = kExitBadInput;
+  } else if (unreliable) {
+    status = kExitNoSymmetry;
+  }
+  WriteFileAtomically(summary, [&](std::ostream& os) {
+    os << "mesh,status,exit,confidence,seconds,error\n";
+    for (const BatchRow& r : rows) {
+      char conf[32] = "", secs[32];
+      if (!std::isnan(r.confidence)) std::snprintf(conf, sizeof conf, "%.4f", r.confidence);
+      std::snprintf(secs, sizeof secs, "%.3f", r.seconds);
+      os << CsvField(r.mesh) << ',' << r.status << ',' << r.exit << ',' << conf << ',' << secs;
+      os << ',' << CsvField(r.error) << '\n';
+    }
+  });
+  if (!quiet)
+    std::fprintf(stderr,
+                 "pcofm: %zu meshes: %zu ok or skipped, %d without a reliable symmetry, "
+                 "%d failed; %s\n",
+                 inputs.size(), inputs.size() - failed - unreliable, unreliable, failed,
+                 summary.c_str());
+  return status;
+}
+
 int RunDetect(const std::vector<std::string>& args) {
   ArgParser p("detect", args);
   const bool quiet = p.Flag("--quiet");
   const bool list = p.Flag("--list-options");
   const bool print = p.Flag("--print-options");
-  const std::string out_map = p.Value("--out-map", "");
-  const std::string out_ply = p.Value("--out-ply", "");
-  const std::string out_pairs = p.Value("--out-pairs", "");
-  const std::string out_fmap = p.Value("--out-fmap", "");
-  const std::string out_fmap_c1 = p.Value("--out-fmap-c1", "");
-  const std::string report = p.Value("--report", "");
-  const std::string save_problems = p.Value("--save-problems", "");
+  Outputs out;
+  out.map = p.Value("--out-map", "");
+  out.ply = p.Value("--out-ply", "");
+  out.pairs = p.Value("--out-pairs", "");
+  out.fmap = p.Value("--out-fmap", "");
+  out.fmap_c1 = p.Value("--out-fmap-c1", "");
+  out.report = p.Value("--report", "");
+  out.save_problems = p.Value("--save-problems", "");
+  const std::string out_dir = p.Value("--out-dir", "");
+  const std::string list_file = p.Value("--list", "");
+  const bool has_jobs = p.Has("--jobs");
+  const int jobs = p.Int("--jobs", 1);
+  const bool force = p.Flag("--force");
+  const bool ply = p.Flag("--ply");
   const std::string options_file = p.Value("--options", "");
   const std::vector<std::string> sets = p.Values("--set");
   const std::string solver = p.Value("--solver", "");
@@ -117,8 +451,11 @@ int RunDetect(const std::vector<std::string>& args) {
                   o.description.c_str());
     return kExitOk;
   }
-  std::vector<std::string> pos = p.Positional(print ? 0 : 1, 1, "MESH");
+  const bool batch_inputs = !list_file.empty();
+  std::vector<std::string> pos =
+      p.Positional(print || batch_inputs ? 0 : 1, std::numeric_limits<size_t>::max(), "MESH");
   p.Finish();
+  const bool batch = !out_dir.empty() || batch_inputs || pos.size() > 1;
 
   DetectOptions options;
   if (!options_file.empty()) LoadDetectOptions(options_file, &options);
@@ -142,106 +479,42 @@ int RunDetect(const std::vector<std::string>& args) {
     std::cout << DetectOptionsToJson(options) << "\n";
     return kExitOk;
   }
-
-  const std::string path = pos[0];
-  // A bad output path fails now, not after the work.
-  for (const std::string* out : {&out_map, &out_ply, &out_pairs, &report})
-    if (!out->empty()) CheckOutputPath(*out);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
   LoadOptions load;
   if (!format.empty()) {
     load.format = FormatFromName(format);
     if (load.format == MeshFormat::kAuto)
       throw Error("--format", "expected off, obj, ply or stl, got '" + format + "'");
   }
-  const Mesh mesh = LoadMesh(path, load);
-  const double t_load = elapsed();
-  if (!quiet)
-    std::fprintf(stderr, "pcofm: %s: %d vertices, %d faces (load %.2f s)\n", path.c_str(),
-                 mesh.num_vertices(), mesh.num_faces(), t_load);
-  if (!quiet)
-    options.progress = [&](const std::string& stage, double seconds) {
-      std::fprintf(stderr, "pcofm: [%6.2f s] %-22s %7.3f s\n", elapsed(), stage.c_str(), seconds);
-    };
-  SymmetryResult result;
-  try {
-    result = DetectSymmetry(mesh, options);
-  } catch (const Error& e) {
-    // Name the file: "m.off: 3 non-manifold edges", "m.off: k: must be ...".
-    throw Error(path, e.subject() == "mesh" ? e.problem() : e.what());
-  }
-  result.timings.insert(result.timings.begin(), {"load", t_load});
-  // What clean-up changed is printed even with --quiet: it is about the input.
-  for (const std::string& r : result.repairs)
-    std::fprintf(stderr, "pcofm: %s: repaired: %s\n", path.c_str(), r.c_str());
 
-  const bool ok = result.reliable;
-  ReportInput input{path, mesh.num_vertices(), mesh.num_faces()};
-  // Each file is written atomically; if one fails, those already written are
-  // removed, so a failed run leaves no output behind.
-  std::vector<std::string> written;
-  try {
-    if (!out_map.empty()) {
-      SaveVertexMap(out_map, result.vertex_map);
-      written.push_back(out_map);
-    }
-    if (!out_ply.empty()) {
-      SaveMesh(out_ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
-      written.push_back(out_ply);
-    }
-    if (!out_pairs.empty()) {
-      WriteFileAtomically(out_pairs, [&](std::ostream& os) {
-        os << "# pcofm symmetric pairs: set source target (0-based vertex indices)\n";
-        for (const auto& [a, b] : result.pairs.pairs) os << "P1 " << a << ' ' << b << '\n';
-        for (int v : result.pairs.stationary) os << "P1 " << v << ' ' << v << '\n';
-        for (const auto& q : result.voted_pairs) os << "P2 " << q.source << ' ' << q.target << '\n';
-      });
-      written.push_back(out_pairs);
-    }
-    for (const auto& [file, C] : {std::pair{&out_fmap, &result.C2}, {&out_fmap_c1, &result.C1}}) {
-      if (file->empty()) continue;
-      SaveFunctionalMap(*file, *C);
-      written.push_back(*file);
-    }
-    // The total includes loading and writing.
-    for (auto& s : result.timings)
-      if (s.name == "total") s.seconds = elapsed();
-    if (!report.empty())
-      WriteFileAtomically(report, [&](std::ostream& os) {
-        os << SymmetryReportJson(result, options, input) << '\n';
-      });
-    if (!save_problems.empty())
-      for (const SolveRecord& s : result.solves)
-        SaveProblem(*s.problem, save_problems + "/" + s.name, s.start.size() ? &s.start : nullptr);
-  } catch (...) {
-    for (const std::string& w : written) std::remove(w.c_str());
-    throw;
+  if (batch) {
+    if (out_dir.empty()) throw UsageError("detect: several meshes need --out-dir DIR");
+    for (const auto& [flag, value] : {std::pair{"--out-map", &out.map},
+                                      {"--out-ply", &out.ply},
+                                      {"--out-pairs", &out.pairs},
+                                      {"--out-fmap", &out.fmap},
+                                      {"--out-fmap-c1", &out.fmap_c1},
+                                      {"--report", &out.report},
+                                      {"--save-problems", &out.save_problems}})
+      if (!value->empty())
+        throw UsageError(std::string("detect: ") + flag +
+                         " names one file; with --out-dir every mesh gets DIR/<stem>.*");
+    if (has_jobs && jobs < 1) throw Error("--jobs", "must be at least 1");
+    return RunBatch(ExpandInputs(pos, list_file), load, options, out_dir, jobs, force, ply, quiet);
   }
-  if (!quiet) {
-    for (const SolveRecord& s : result.solves) {
-      const SolverResult& r = s.result;
-      if (r.converged) continue;
-      std::fprintf(stderr,
-                   "pcofm: %s: warning: the %s solve (%s) did not converge: %s after %d "
-                   "iterations, relative gradient %.1e; the map depends on that limit\n",
-                   path.c_str(), s.name.c_str(), r.solver.c_str(), r.termination.c_str(),
-                   r.iterations, r.gradient_norm);
-    }
-  }
-  if (!quiet)
-    std::fprintf(
-        stderr, "pcofm: %s: path %s, |V| %zu, |P1| %zu, |P2| %zu, confidence %.2f, %.2f s total\n",
-        path.c_str(), result.path.c_str(), result.invariant_set.points.size(),
-        result.pairs.pairs.size(), result.voted_pairs.size(), result.confidence, elapsed());
-  if (!ok) {
+  for (const auto& [flag, given] :
+       {std::pair{"--jobs", has_jobs}, {"--force", force}, {"--ply", ply}})
+    if (given) throw UsageError(std::string("detect: ") + flag + " needs --out-dir DIR");
+
+  // A bad output path fails now, not after the work.
+  for (const std::string* o :
+       {&out.map, &out.ply, &out.pairs, &out.fmap, &out.fmap_c1, &out.report})
+    if (!o->empty()) CheckOutputPath(*o);
+  const std::string& path = pos[0];
+  const OneResult r = DetectOne(path, load, options, out, !quiet, quiet);
+  if (r.exit == kExitNoSymmetry)
     std::fprintf(stderr, "pcofm: %s: no reliable symmetry found (confidence %.2f)\n", path.c_str(),
-                 result.confidence);
-    return kExitNoSymmetry;
-  }
-  return kExitOk;
+                 r.confidence);
+  return r.exit;
 }
 
 PCOFM_REGISTER_COMMAND("detect", "find the intrinsic reflectional symmetry of a mesh", kUsage,
