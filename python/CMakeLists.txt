@@ -58,6 +58,11 @@ if(PCOFM_BUILD_TESTS)
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(python.${name} PROPERTIES TIMEOUT ${_pcofm_t300} ENVIRONMENT "${PCOFM_PYTEST_ENV}")
   endforeach()
+  # pip install . / pip wheel . into a fresh venv, reusing this build tree (issue 17).
+  add_test(NAME python.pip_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install.sh ${Python_EXECUTABLE}
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_install)
+  set_tests_properties(python.pip_install PROPERTIES TIMEOUT ${_pcofm_t300})
   # The worked example of docs/python.md, headless.
   add_test(NAME python.example_detect_and_plot
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/detect_and_plot.py
