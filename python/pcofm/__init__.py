@@ -41,7 +41,6 @@ from ._pcofm import (  # noqa: F401
     functional_to_pointwise,
     geodesic_distance,
     list_options,
-    load_mesh,
     lumped_mass,
     orthogonality_error,
     pointwise_to_functional,
@@ -62,7 +61,8 @@ __all__ = [
     "detect_symmetry", "eigenbasis", "functional_to_pointwise", "geodesic_distance", "hks",
     "laplacian", "list_options", "load_mesh", "lumped_mass", "make_shape", "optimize_map",
     "orthogonality_error", "pointwise_to_functional", "prepare_shape", "project_to_orthogonal",
-    "save_mesh", "sdf", "shape_kinds", "solver_names", "surface_area", "symmetry_colors", "wks",
+    "refine", "save_mesh", "sdf", "shape_kinds", "solver_names", "surface_area", "symmetry_colors",
+    "wks",
 ]
 
 
@@ -115,6 +115,19 @@ def _options_text(options=None, keywords=None, prefix=""):
 def default_options(options=None, **keywords):
     """Every option as a nested dict: the defaults with `options` / keywords applied."""
     return _json.loads(_pcofm._options_json(_options_text(options, keywords)))
+
+
+def load_mesh(path, format="auto", index_dtype="int32"):
+    """Reads a mesh file (.off, .obj, .ply, .stl, optionally .xz) as (V, F).
+
+    V: float64 #V x 3; F: #F x 3 of index_dtype, "int32" (default) or "int64"
+    (what trimesh, libigl and scipy index arrays use). format: "auto" (by the
+    extension), "off", "obj", "ply" or "stl".
+    """
+    if index_dtype not in ("int32", "int64"):
+        raise _error("index_dtype", f"expected 'int32' or 'int64', got '{index_dtype}'")
+    V, F = _pcofm.load_mesh(str(path), format)
+    return V, (F.astype("int64") if index_dtype == "int64" else F)
 
 
 def make_shape(kind="animal", target_vertices=6000, seed=0, bends=None):
@@ -253,3 +266,46 @@ def optimize_map(A, B, eigenvalues, descriptor_weight=1.0, laplacian_weight=0.1,
         problem.add_region_term("regions", regions[0], regions[1], region_weight)
     problem.add_laplacian_commutativity("laplacian", eigenvalues, laplacian_weight)
     return problem.solve(solver=solver, **solve_options)
+
+
+def refine(V, F, C, method="zoomout", k=None, basis=None, step=1, iterations=10):
+    """Refines a functional self-map C (k0 x k0) of the mesh (V, F) the user already has.
+
+    method="zoomout" (Melzi et al. 2019): from k0 up to k (default: the basis size,
+    100 if the basis is computed here) in steps of `step`, the pointwise map of C_k,
+    then C_{k+step} from it; returns a k x k map. method="icp" (Ovsjanikov et al.
+    2012): `iterations` rounds of pointwise map, then the nearest orthogonal matrix
+    of the map it induces, at the size of C. basis: an :class:`Eigenbasis` of (V, F)
+    to reuse (else eigenbasis(V, F, k)). C's convention is the library's
+    (functional_map.h): C takes the coefficients of f to those of f o T^-1.
+
+    Returns (C, T): the refined functional map and its vertex map (#V, int32).
+    """
+    import numpy as _np
+    C = _np.asarray(C, dtype=_np.float64)
+    if C.ndim != 2 or C.shape[0] != C.shape[1] or C.shape[0] < 1:
+        raise _error("C", f"expected a square matrix, got shape {C.shape}")
+    if not _np.all(_np.isfinite(C)):
+        raise _error("C", "has non-finite entries")
+    if method not in ("zoomout", "icp"):
+        raise _error("method", f"expected 'zoomout' or 'icp', got '{method}'")
+    if int(step) < 1:
+        raise _error("step", "must be at least 1")
+    k0 = C.shape[0]
+    if basis is None:
+        basis = eigenbasis(V, F, k=int(k) if k is not None else max(100, k0))
+    phi, w = basis.eigenvectors, basis.weights
+    if phi.shape[0] != _np.asarray(V).shape[0]:
+        raise _error("basis", f"has {phi.shape[0]} vertices, the mesh {_np.asarray(V).shape[0]}")
+    k_end = basis.k if k is None else int(k)
+    if k_end > basis.k or k_end < k0:
+        raise _error("k", f"must be between C's size {k0} and the basis size {basis.k}, got {k_end}")
+    if method == "zoomout":
+        while C.shape[0] < k_end:
+            T = functional_to_pointwise(C, phi[:, :C.shape[0]])
+            C = pointwise_to_functional(T, phi, w, k=min(C.shape[0] + int(step), k_end))
+    else:
+        for _ in range(int(iterations)):
+            T = functional_to_pointwise(C, phi[:, :k0])
+            C = project_to_orthogonal(pointwise_to_functional(T, phi, w, k=k0))
+    return C, functional_to_pointwise(C, phi[:, :C.shape[0]])

@@ -18,7 +18,6 @@ from ._pcofm import (
     functional_to_pointwise as functional_to_pointwise,
     geodesic_distance as geodesic_distance,
     list_options as list_options,
-    load_mesh as load_mesh,
     lumped_mass as lumped_mass,
     orthogonality_error as orthogonality_error,
     pointwise_to_functional as pointwise_to_functional,
@@ -36,6 +35,7 @@ __all__: List[str]
 Options = Mapping[str, Any]
 
 def default_options(options: Optional[Options] = ..., **keywords: Any) -> Dict[str, Any]: ...
+def load_mesh(path: str, format: str = ..., index_dtype: str = ...) -> Tuple[npt.NDArray[np.float64], npt.NDArray[Any]]: ...
 def make_shape(kind: str = ..., target_vertices: int = ..., seed: int = ...,
                bends: Optional[Sequence[Tuple[str, float]]] = ...) -> Dict[str, Any]: ...
 # (scipy.sparse.csr_matrix or the (rows, cols, values, n) triplets, lumped mass)
@@ -57,3 +57,6 @@ def optimize_map(A: npt.ArrayLike, B: npt.ArrayLike, eigenvalues: npt.ArrayLike,
                  regions: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = ...,
                  region_weight: float = ..., solver: str = ...,
                  **solve_options: Any) -> Tuple[npt.NDArray[np.float64], Dict[str, Any]]: ...
+def refine(V: npt.ArrayLike, F: npt.ArrayLike, C: npt.ArrayLike, method: str = ...,
+           k: Optional[int] = ..., basis: Optional[Eigenbasis] = ..., step: int = ...,
+           iterations: int = ...) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]]: ...

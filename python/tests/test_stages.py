@@ -21,6 +21,12 @@ def test_load_save_round_trip(tmp_path, sphere):
     colors = np.random.default_rng(1).random((len(V), 3))
     pcofm.save_mesh(str(tmp_path / "c.ply"), V, F, colors=colors, binary=True)
     assert np.array_equal(pcofm.load_mesh(str(tmp_path / "c.ply"))[0], V)
+    V3, F3 = pcofm.load_mesh(tmp_path / "s.obj", index_dtype="int64")  # a pathlib.Path too
+    assert F3.dtype == np.int64 and np.array_equal(F3, F) and np.array_equal(V3, V)
+    r = pcofm.detect_symmetry(V3, F3, **{"basis.k": 20})  # int64 faces are accepted
+    assert r.vertex_map.shape == (len(V),)
+    with pytest.raises(pcofm.Error, match="index_dtype"):
+        pcofm.load_mesh(tmp_path / "s.obj", index_dtype="uint8")
 
 
 def test_make_shape_has_exact_mirror_symmetry():
@@ -185,3 +191,40 @@ def test_long_calls_release_the_gil(animal):
     assert done and done[0].k == 60
     # With the GIL held by the solve, this loop would not have run meanwhile.
     assert elapsed < 0.05 or count > 1000 * elapsed, (count, elapsed)
+
+
+@pytest.mark.parametrize("method", ["zoomout", "icp"])
+def test_refine_improves_a_damaged_map(animal, method):
+    V, F, T = animal["V"], animal["F"], animal["symmetry"]
+    basis = pcofm.eigenbasis(V, F, k=40)
+    eps = np.sqrt(pcofm.surface_area(V, F) / (20 * np.pi))  # the benchmark's threshold
+
+    def rate(T_map):  # fraction of vertices sent within eps of their true mirror
+        return np.mean(np.linalg.norm(V[T_map] - V[T], axis=1) < eps)
+
+    # The true map at k = 10, rotated away from it: half of the vertices end up far.
+    C_true = pcofm.pointwise_to_functional(T, basis.eigenvectors, basis.weights, k=10)
+    noise = np.random.default_rng(0).standard_normal((10, 10))
+    C0 = pcofm.project_to_orthogonal(C_true + 0.5 * noise)
+    start = rate(pcofm.functional_to_pointwise(C0, basis.eigenvectors[:, :10]))
+    C, T_hat = pcofm.refine(V, F, C0, method=method, basis=basis, step=5)
+    assert C.shape == ((40, 40) if method == "zoomout" else (10, 10))
+    assert T_hat.shape == T.shape and T_hat.dtype == np.int32
+    # Measured: 0.49 -> 0.88 (zoomout to k = 40), 0.65 (icp at k = 10).
+    assert start < 0.6
+    assert rate(T_hat) > start + 0.12, (start, rate(T_hat))
+    if method == "zoomout":
+        assert rate(T_hat) > 0.8, (start, rate(T_hat))
+    if method == "icp":
+        assert pcofm.orthogonality_error(C) < 1e-8
+
+
+def test_refine_rejects_bad_arguments(animal):
+    V, F = animal["V"], animal["F"]
+    basis = pcofm.eigenbasis(V, F, k=20)
+    with pytest.raises(pcofm.Error, match="method"):
+        pcofm.refine(V, F, np.eye(10), method="magic", basis=basis)
+    with pytest.raises(pcofm.Error, match="square"):
+        pcofm.refine(V, F, np.ones((10, 12)), basis=basis)
+    with pytest.raises(pcofm.Error, match="k: must be between"):
+        pcofm.refine(V, F, np.eye(10), basis=basis, k=30)
