@@ -31,8 +31,22 @@ pcofm_install_deps() {
   fi
 }
 
-pcofm_build() {
+pcofm_configure() {
   # The Python module and its tests are part of CI (-DPCOFM_BUILD_PYTHON=OFF to skip).
   cmake -S "$PCOFM_ROOT" -B "$PCOFM_BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPCOFM_BUILD_PYTHON=ON "$@" >/dev/null
+}
+
+# Everything (scripts/test.sh), or the given targets only: `pcofm_build_targets
+# pcofm_cli` is what scripts/demo.sh needs (the library and the CLI; no tests, no
+# Python module). Both use the same tree and cache, so test.sh after demo.sh only
+# builds the rest.
+pcofm_build() {
+  pcofm_configure "$@"
   cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS"
+}
+
+pcofm_build_targets() {
+  pcofm_configure
+  local t
+  for t in "$@"; do cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS" --target "$t"; done
 }

@@ -5,7 +5,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 pcofm_install_deps
-pcofm_build
+pcofm_build_targets pcofm_cli  # only the library and the CLI; scripts/test.sh builds the rest
 PCOFM="$PCOFM_BUILD_DIR/bin/pcofm"
 DATA="$PCOFM_ROOT/examples/data"
 OUT="${PCOFM_DEMO_OUT:-$PCOFM_BUILD_DIR/demo}"
