@@ -99,6 +99,36 @@ TEST_F(DetectOutputs, FunctionalMapsAreWrittenAsNpyOrTextAndAgree) {
   EXPECT_TRUE(c2.allFinite());
 }
 
+TEST_F(DetectOutputs, PlyCarriesThePairDistanceAndTheRegions) {
+  int status = 0;
+  std::string err;
+  Detect("--out-ply " + dir_->File("coloured.ply"), &status, &err);
+  ASSERT_EQ(status, 0) << err;
+  const std::string text = testing::ReadFile(dir_->File("coloured.ply"));
+  ASSERT_THAT(text, HasSubstr("property uchar blue\nproperty float quality\n"
+                              "property float pair_distance\nproperty float region\n"));
+  const Mesh mesh = LoadMesh(dir_->File("animal.off"));
+  std::istringstream in(text.substr(text.find("end_header\n") + 11));
+  int matched = 0, labelled = 0;
+  double span = mesh.V.col(0).maxCoeff() - mesh.V.col(0).minCoeff();
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    std::string line;
+    ASSERT_TRUE(std::getline(in, line));
+    std::istringstream row(line);
+    std::vector<double> f;
+    for (double x; row >> x;) f.push_back(x);
+    ASSERT_EQ(f.size(), 9u) << line;
+    EXPECT_EQ(f[6], f[7]);
+    // The animal is mirror-built in x: its mirror pair is 2 |x| apart.
+    if (std::abs(f[7] - 2 * std::abs(mesh.V(v, 0))) < 0.02 * span) ++matched;
+    if (f[8] >= 0) ++labelled;
+    EXPECT_GE(f[8], -1.0);
+  }
+  EXPECT_GT(matched, 0.9 * mesh.num_vertices());
+  EXPECT_GT(labelled, 0);  // the reliable regions of step 1.3
+  EXPECT_LT(labelled, mesh.num_vertices());
+}
+
 TEST_F(DetectOutputs, AnUnwritableMapFailsTheRunAndLeavesNoOutput) {
   int status = 0;
   std::string err;

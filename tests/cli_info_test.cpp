@@ -73,7 +73,7 @@ TEST(CliInfo, JsonHoldsTheSameNumbersAndEveryFinding) {
   m.V.conservativeResize(m.V.rows() + 1, 3);
   m.V.bottomRows(1).setConstant(7.0);  // one isolated vertex
   SaveMesh(dir.File("m.ply"), m, Eigen::MatrixXd::Constant(m.V.rows(), 3, 0.5),
-           SaveOptions{MeshFormat::kAuto, true});
+           SaveOptions{MeshFormat::kAuto, true, {}});
   const CliRun r = Info("--json " + dir.File("m.ply"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -429,7 +430,7 @@ TEST(ReadPly, BinaryBothEndiansAndTypes) {
 TEST(ReadMesh, FromMemorySniffsTheFormat) {
   const Mesh cube = UnitCube();
   TempDir dir;
-  SaveMesh(dir.File("c.ply"), cube, Eigen::MatrixXd(), SaveOptions{MeshFormat::kAuto, true});
+  SaveMesh(dir.File("c.ply"), cube, Eigen::MatrixXd(), SaveOptions{MeshFormat::kAuto, true, {}});
   SaveMesh(dir.File("c.off.xz"), cube);
   for (const std::string& bytes :
        {OffText(cube), testing::ReadFile(dir.File("c.ply")),
@@ -750,7 +751,7 @@ TEST(LoadMesh, PlyHeaderErrors) {
 TEST(LoadMesh, EveryPrefixIsAnErrorOrTheWholeMesh) {
   const Mesh cube = UnitCube();
   TempDir dir;
-  SaveMesh(dir.File("c.ply"), cube, Colors(8), SaveOptions{MeshFormat::kAuto, true});
+  SaveMesh(dir.File("c.ply"), cube, Colors(8), SaveOptions{MeshFormat::kAuto, true, {}});
   SaveMesh(dir.File("a.ply"), cube, Colors(8));
   SaveMesh(dir.File("c.off"), cube, Colors(8));
   SaveMesh(dir.File("c.off.xz"), cube);
@@ -789,7 +790,7 @@ TEST(LoadMesh, EveryPrefixIsAnErrorOrTheWholeMesh) {
 TEST(LoadMesh, CorruptedFilesNeverCrash) {
   const Mesh m = testing::Tetrahedron();
   TempDir dir;
-  SaveMesh(dir.File("b.ply"), m, Colors(4), SaveOptions{MeshFormat::kAuto, true});
+  SaveMesh(dir.File("b.ply"), m, Colors(4), SaveOptions{MeshFormat::kAuto, true, {}});
   SaveMesh(dir.File("a.ply"), m);
   SaveMesh(dir.File("c.off"), m, Colors(4));
   SaveMesh(dir.File("c.obj"), m);
@@ -890,8 +891,9 @@ TEST(SaveMesh, Errors) {
             "unknown output format (expected .off, .obj or .ply)");
   EXPECT_EQ(problem(dir.File("m.stl"), cube, {}, {}, &subject),
             "writing STL is not supported (use .off, .obj or .ply)");
-  EXPECT_EQ(problem(dir.File("m.off"), cube, {}, SaveOptions{MeshFormat::kAuto, true}, &subject),
-            "binary output is only available for PLY");
+  EXPECT_EQ(
+      problem(dir.File("m.off"), cube, {}, SaveOptions{MeshFormat::kAuto, true, {}}, &subject),
+      "binary output is only available for PLY");
   EXPECT_EQ(problem(dir.File("m.off"), cube, Eigen::MatrixXd::Zero(7, 3), {}, &subject),
             "expected 8 x 3, got 7 x 3");
   EXPECT_EQ(subject, "vertex_colors");
@@ -905,13 +907,78 @@ TEST(SaveMesh, Errors) {
   bad = cube;
   bad.V(0, 0) = NAN;
   EXPECT_EQ(problem(dir.File("m.off"), bad, {}, {}, &subject), "V has non-finite coordinates");
-  EXPECT_EQ(problem(dir.path(), cube, {}, SaveOptions{MeshFormat::kOff, false}, &subject),
+  EXPECT_EQ(problem(dir.path(), cube, {}, SaveOptions{MeshFormat::kOff, false, {}}, &subject),
             "is a directory");
   // Nothing was written.
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
   // An explicit format wins over the extension.
-  SaveMesh(dir.File("m.txt"), cube, {}, SaveOptions{MeshFormat::kPly, true});
+  SaveMesh(dir.File("m.txt"), cube, {}, SaveOptions{MeshFormat::kPly, true, {}});
   EXPECT_TRUE(testing::Same(LoadMesh(dir.File("m.txt"), LoadOptions{MeshFormat::kPly}).F, cube.F));
+}
+
+TEST(SaveMesh, PlyVertexScalarsAreWrittenAfterTheColoursAndReadersSkipThem) {
+  TempDir dir;
+  const Mesh cube = UnitCube();
+  const Eigen::MatrixXd colors = Eigen::MatrixXd::Constant(8, 3, 0.5);
+  SaveOptions o;
+  Eigen::VectorXd quality(8), label(8);
+  for (int i = 0; i < 8; ++i) {
+    quality(i) = 0.25 * i;
+    label(i) = i % 2 ? -1.0 : 3.0;
+  }
+  o.vertex_scalars = {{"quality", quality}, {"label", label}};
+  SaveMesh(dir.File("a.ply"), cube, colors, o);
+  const std::string text = testing::ReadFile(dir.File("a.ply"));
+  EXPECT_THAT(text, HasSubstr("property uchar blue\nproperty float quality\nproperty float label\n"
+                              "element face 12\n"));
+  // Vertex 3: x y z r g b quality label.
+  std::istringstream in(text.substr(text.find("end_header\n") + 11));
+  std::string line;
+  for (int i = 0; i <= 3; ++i) std::getline(in, line);
+  std::istringstream row(line);
+  std::vector<double> values;
+  for (double x; row >> x;) values.push_back(x);
+  ASSERT_EQ(values.size(), 8u) << line;
+  EXPECT_EQ(values[6], 0.75);
+  EXPECT_EQ(values[7], -1.0);
+  // The readers (ours, in both encodings) skip the extra columns.
+  o.binary = true;
+  SaveMesh(dir.File("b.ply.xz"), cube, colors, o);
+  for (const char* name : {"a.ply", "b.ply.xz"}) {
+    Eigen::MatrixXd read_colors;
+    const Mesh m = LoadMesh(dir.File(name), {}, &read_colors);
+    EXPECT_TRUE(testing::Same(m.F, cube.F)) << name;
+    EXPECT_EQ((m.V - cube.V).cwiseAbs().maxCoeff(), 0.0) << name;
+    EXPECT_NEAR((read_colors.array() - 128.0 / 255.0).abs().maxCoeff(), 0.0, 0.003) << name;
+  }
+}
+
+TEST(SaveMesh, PlyVertexScalarErrors) {
+  TempDir dir;
+  const Mesh cube = UnitCube();
+  auto problem = [&](const std::string& path, const std::string& name, Eigen::VectorXd v) {
+    SaveOptions o;
+    o.vertex_scalars = {{name, std::move(v)}};
+    try {
+      SaveMesh(path, cube, {}, o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const Eigen::VectorXd ok = Eigen::VectorXd::Zero(8);
+  EXPECT_THAT(problem(dir.File("m.off"), "quality", ok), HasSubstr("need PLY output"));
+  EXPECT_THAT(problem(dir.File("m.ply"), "quality", Eigen::VectorXd::Zero(7)),
+              HasSubstr("'quality' has 7 values for 8 vertices"));
+  EXPECT_THAT(problem(dir.File("m.ply"), "2bad", ok), HasSubstr("bad property name '2bad'"));
+  EXPECT_THAT(problem(dir.File("m.ply"), "red", ok), HasSubstr("built-in"));
+  Eigen::VectorXd nan = ok;
+  nan(2) = NAN;
+  EXPECT_THAT(problem(dir.File("m.ply"), "q", nan), HasSubstr("non-finite"));
+  SaveOptions twice;
+  twice.vertex_scalars = {{"q", ok}, {"q", ok}};
+  EXPECT_THROW(SaveMesh(dir.File("m.ply"), cube, {}, twice), Error);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
 TEST(SaveMesh, ReplacesAnExistingFile) {

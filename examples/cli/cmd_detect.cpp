@@ -20,6 +20,7 @@
 #include "args.h"
 #include "command.h"
 #include "pcofm/atomic_file.h"
+#include "pcofm/constraints.h"
 #include "pcofm/error.h"
 #include "pcofm/evaluation.h"
 #include "pcofm/mesh_io.h"
@@ -47,7 +48,12 @@ Finds the global intrinsic reflectional symmetry of MESH (.off, .obj, .ply,
 outputs (each written atomically; none is written if the run fails):
   --out-map FILE     one line per vertex: the 0-based index of its mirror vertex
   --out-ply FILE     the mesh coloured by the map: a vertex and its image share a
-                     hue, the two halves differ in lightness (MeshLab shows it)
+                     hue, the two halves differ in lightness (MeshLab shows it).
+                     A .ply also gets per-vertex float properties: quality and
+                     pair_distance = |x_v - x_T(v)| (MeshLab: Render > Color > Per
+                     Vertex Quality), and region (the reliable region pair of
+                     step 1.3 a vertex lies in, -1 outside; only when clean-up
+                     changed nothing)
   --out-pairs FILE   the symmetric point pairs: lines "P1 a b" (a == b for a
                      stationary point) and "P2 a b" (the voted pairs)
   --out-fmap FILE    the functional map C2 (k x k; after ZoomOut if it ran): .npy
@@ -115,6 +121,31 @@ void SaveFunctionalMap(const std::string& path, const Eigen::MatrixXd& C) {
   });
 }
 
+// For a .ply output: per-vertex "quality" and "pair_distance" (|x_v - x_T(v)|, input
+// units: 0 on the symmetry's fixed set, largest at the extremities) and, when the
+// work numbering is the input's (no clean-up repair), "region": the index of the
+// reliable region pair a vertex lies in (step 1.3), -1 outside all.
+SaveOptions PlyScalars(const std::string& path, const Mesh& mesh, const SymmetryResult& r) {
+  SaveOptions o;
+  if (FormatFromPath(path) != MeshFormat::kPly) return o;
+  const int n = mesh.num_vertices();
+  Eigen::VectorXd pair = Eigen::VectorXd::Zero(n);
+  for (int v = 0; v < n && v < static_cast<int>(r.vertex_map.size()); ++v) {
+    const int t = r.vertex_map[static_cast<size_t>(v)];
+    if (t >= 0 && t < n) pair(v) = (mesh.V.row(v) - mesh.V.row(t)).norm();
+  }
+  o.vertex_scalars = {{"quality", pair}, {"pair_distance", pair}};
+  if (r.repairs.empty() && r.num_vertices == n) {
+    Eigen::VectorXd region = Eigen::VectorXd::Constant(n, -1.0);
+    for (size_t p = 0; p < r.regions.size(); ++p)
+      for (const Region* side : {&r.regions[p].source, &r.regions[p].target})
+        for (int v : side->vertices)
+          if (v >= 0 && v < n && region(v) < 0) region(v) = static_cast<double>(p);
+    o.vertex_scalars.emplace_back("region", region);
+  }
+  return o;
+}
+
 // Where one run writes; an empty path is not written.
 struct Outputs {
   std::string map, ply, pairs, fmap, fmap_c1, report, save_problems;
@@ -165,7 +196,8 @@ OneResult DetectOne(const std::string& path, const LoadOptions& load, DetectOpti
       written.push_back(out.map);
     }
     if (!out.ply.empty()) {
-      SaveMesh(out.ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map));
+      SaveMesh(out.ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map),
+               PlyScalars(out.ply, mesh, result));
       written.push_back(out.ply);
     }
     if (!out.pairs.empty()) {

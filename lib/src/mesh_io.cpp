@@ -405,6 +405,11 @@ class Out {
     MaybeFlush();
   }
   void Char(char c) { buf_.push_back(c); }
+  void Float(float x) {
+    char tmp[32];
+    const auto r = std::to_chars(tmp, tmp + sizeof(tmp), x);
+    buf_.append(tmp, r.ptr);
+  }
   void Double(double x) {
     char tmp[32];
     const auto r = std::to_chars(tmp, tmp + sizeof(tmp), x);
@@ -504,7 +509,8 @@ void WriteObj(Out& o, const Mesh& m, const Eigen::MatrixXd& c) {
   }
 }
 
-void WritePly(Out& o, const Mesh& m, const Eigen::MatrixXd& c, bool binary) {
+void WritePly(Out& o, const Mesh& m, const Eigen::MatrixXd& c, bool binary,
+              const std::vector<std::pair<std::string, Eigen::VectorXd>>& scalars) {
   const bool color = c.size() > 0;
   o.Str("ply\nformat ");
   o.Str(binary ? "binary_little_endian" : "ascii");
@@ -512,6 +518,11 @@ void WritePly(Out& o, const Mesh& m, const Eigen::MatrixXd& c, bool binary) {
   o.Int(m.V.rows());
   o.Str("\nproperty double x\nproperty double y\nproperty double z\n");
   if (color) o.Str("property uchar red\nproperty uchar green\nproperty uchar blue\n");
+  for (const auto& [name, values] : scalars) {
+    o.Str("property float ");
+    o.Str(name);
+    o.Char('\n');
+  }
   o.Str("element face ");
   o.Int(m.F.rows());
   o.Str("\nproperty list uchar int vertex_indices\nend_header\n");
@@ -520,6 +531,7 @@ void WritePly(Out& o, const Mesh& m, const Eigen::MatrixXd& c, bool binary) {
       for (int j = 0; j < 3; ++j) o.Little(m.V(i, j));
       if (color)
         for (int j = 0; j < 3; ++j) o.Little(ToByte(c(i, j)));
+      for (const auto& s : scalars) o.Little(static_cast<float>(s.second(i)));
       o.MaybeFlush();
     } else {
       for (int j = 0; j < 3; ++j) {
@@ -531,6 +543,10 @@ void WritePly(Out& o, const Mesh& m, const Eigen::MatrixXd& c, bool binary) {
           o.Char(' ');
           o.Int(ToByte(c(i, j)));
         }
+      for (const auto& s : scalars) {
+        o.Char(' ');
+        o.Float(static_cast<float>(s.second(i)));
+      }
       o.EndLine();
     }
   }
@@ -569,6 +585,26 @@ void CheckForSaving(const Mesh& m, const Eigen::MatrixXd& colors) {
     throw Error("vertex_colors", "values must lie in [0, 1]");
 }
 
+void CheckScalars(const Mesh& m,
+                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& scalars) {
+  std::vector<std::string> names;
+  for (const auto& [name, values] : scalars) {
+    bool ok =
+        !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
+    for (char ch : name) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+    if (!ok) throw Error("vertex_scalars", "bad property name '" + name + "'");
+    for (const char* taken : {"x", "y", "z", "red", "green", "blue"})
+      if (name == taken) throw Error("vertex_scalars", "'" + name + "' is a built-in property");
+    if (std::find(names.begin(), names.end(), name) != names.end())
+      throw Error("vertex_scalars", "'" + name + "' given twice");
+    names.push_back(name);
+    if (values.size() != m.V.rows())
+      throw Error("vertex_scalars", "'" + name + "' has " + std::to_string(values.size()) +
+                                        " values for " + std::to_string(m.V.rows()) + " vertices");
+    if (!values.allFinite()) throw Error("vertex_scalars", "'" + name + "' has non-finite values");
+  }
+}
+
 }  // namespace
 
 void SaveMesh(const std::string& path, const Mesh& mesh, const Eigen::MatrixXd& vertex_colors,
@@ -581,6 +617,9 @@ void SaveMesh(const std::string& path, const Mesh& mesh, const Eigen::MatrixXd& 
   if (options.binary && format != MeshFormat::kPly)
     throw Error(path, "binary output is only available for PLY");
   CheckForSaving(mesh, vertex_colors);
+  if (!options.vertex_scalars.empty() && format != MeshFormat::kPly)
+    throw Error(path, "per-vertex scalar properties need PLY output (.ply)");
+  CheckScalars(mesh, options.vertex_scalars);
   const bool xz = EndsWith(Lower(path), ".xz");
   auto emit = [&](Out& o) {
     switch (format) {
@@ -591,7 +630,7 @@ void SaveMesh(const std::string& path, const Mesh& mesh, const Eigen::MatrixXd& 
         WriteObj(o, mesh, vertex_colors);
         break;
       case MeshFormat::kPly:
-        WritePly(o, mesh, vertex_colors, options.binary);
+        WritePly(o, mesh, vertex_colors, options.binary, options.vertex_scalars);
         break;
       default:
         break;

@@ -44,6 +44,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -86,6 +88,12 @@ const char* FormatName(MeshFormat format);
 struct SaveOptions {
   MeshFormat format = MeshFormat::kAuto;  // kAuto: from the extension (off, obj, ply)
   bool binary = false;                    // PLY only: binary_little_endian
+  // PLY only: extra per-vertex `property float NAME` columns, each #V finite values, in
+  // this order after the colours. MeshLab shows one named "quality" as the vertex
+  // quality (Filters > Quality Measure and Computations, or Render > Color > Per Vertex
+  // Quality) and loads the others as custom per-vertex attributes. Names: [A-Za-z_]
+  // then [A-Za-z0-9_], distinct, not x/y/z/red/green/blue.
+  std::vector<std::pair<std::string, Eigen::VectorXd>> vertex_scalars;
 };
 
 // Writes V, F and, if vertex_colors is non-empty (#V x 3, values in [0, 1]),
@@ -93,8 +101,9 @@ struct SaveOptions {
 // A path ending in ".xz" is xz-compressed. The file is written atomically
 // (temporary file in the same directory, then rename), so a failure leaves no
 // partial file.
-// \throw pcofm::Error(path, problem) if the format is unknown or the directory is
-//        missing or unwritable; pcofm::Error("mesh" or "vertex_colors", problem) if
+// \throw pcofm::Error(path, problem) if the format is unknown, the directory is
+//        missing or unwritable, or vertex_scalars are given for OFF/OBJ;
+//        pcofm::Error("mesh", "vertex_colors" or "vertex_scalars", problem) if
 //        the arrays have the wrong shape, non-finite values or out-of-range indices.
 void SaveMesh(const std::string& path, const Mesh& mesh,
               const Eigen::MatrixXd& vertex_colors = Eigen::MatrixXd(),
