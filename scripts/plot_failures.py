@@ -4,10 +4,11 @@
     /usr/bin/python3 scripts/plot_failures.py DIR --data-dir DATA [--method ours]
         [--count 4] [--out docs/img/failures.png]
 
-For the `count` shapes with the lowest correspondence rate, draws the mesh
-vertices (grey, subsampled) and the ground-truth points u coloured by their
-geodesic error d(T(u), u') / eps: green below 1 (correct), red above. Three
-views per shape would be nicer; one oblique view keeps the figure small.
+For the `count` shapes with the lowest correspondence rate, draws the shaded mesh
+(pcofm.render, from --python DIR, default build/python) with a small disk around
+every ground-truth point u coloured by its geodesic error d(T(u), u') / eps: green
+below 1 (correct), red above. Without the module it falls back to a point scatter.
+One oblique view per shape keeps the figure small.
 """
 import argparse
 import json
@@ -54,7 +55,15 @@ def main():
     ap.add_argument("--method", default="ours")
     ap.add_argument("--count", type=int, default=4)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--python", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                     "..", "build", "python"),
+                    help="where the pcofm module is (for the shaded meshes)")
     a = ap.parse_args()
+    sys.path.insert(0, a.python)
+    try:
+        import pcofm.render as render
+    except ImportError:
+        render = None
     with open(os.path.join(a.dir, "results.json")) as f:
         res = json.load(f)
     gt = "symmetry" if "ground truth u" in res.get("title", "") else "kim"
@@ -73,18 +82,33 @@ def main():
         if s.get("gt_numbering") == "component":  # see docs/benchmark.md
             pairs = largest_component(len(verts), faces)[pairs]
         err = np.asarray(s["methods"][a.method]["errors"], dtype=float)
-        ax = fig.add_subplot(1, len(shapes), k + 1, projection="3d")
-        sub = V[::max(1, len(V) // 3000)]
-        ax.scatter(sub[:, 0], sub[:, 1], sub[:, 2], s=0.3, c="0.8", depthshade=False)
         P = V[pairs[:len(err), 0]]
         ok = err < 1.0
-        ax.scatter(P[ok, 0], P[ok, 1], P[ok, 2], s=6, c="tab:green", depthshade=False)
-        ax.scatter(P[~ok, 0], P[~ok, 1], P[~ok, 2], s=9, c="tab:red", depthshade=False)
-        rng = (V.max(0) - V.min(0)).max() / 2
-        mid = (V.max(0) + V.min(0)) / 2
-        for setlim, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid):
-            setlim(m - rng, m + rng)
-        ax.set_axis_off()
+        if render is not None:
+            F = np.array(faces, dtype=np.int64)
+            d = V[F[:, 1]] - V[F[:, 0]]
+            e = V[F[:, 2]] - V[F[:, 0]]
+            area = 0.5 * np.linalg.norm(np.cross(d, e), axis=1).sum()
+            radius = 0.15 * np.sqrt(area / (20 * np.pi))  # 0.15 eps
+            colors = np.full((len(V), 3), 0.82)
+            for p, good in zip(P, ok):
+                near = np.linalg.norm(V - p, axis=1) < radius
+                colors[near] = (0.1, 0.65, 0.2) if good else (0.85, 0.1, 0.1)
+            ax = fig.add_subplot(1, len(shapes), k + 1)
+            # TOSCA and SCAPE are z-up: view from the side, slightly above.
+            Vy = V[:, [0, 2, 1]] * np.array([1, 1, -1])
+            render.draw(ax, Vy, F, colors, view=(20.0, 35.0), aspect=3.2 / 3.2)
+        else:
+            ax = fig.add_subplot(1, len(shapes), k + 1, projection="3d")
+            sub = V[::max(1, len(V) // 3000)]
+            ax.scatter(sub[:, 0], sub[:, 1], sub[:, 2], s=0.3, c="0.8", depthshade=False)
+            ax.scatter(P[ok, 0], P[ok, 1], P[ok, 2], s=6, c="tab:green", depthshade=False)
+            ax.scatter(P[~ok, 0], P[~ok, 1], P[~ok, 2], s=9, c="tab:red", depthshade=False)
+            rng = (V.max(0) - V.min(0)).max() / 2
+            mid = (V.max(0) + V.min(0)) / 2
+            for setlim, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid):
+                setlim(m - rng, m + rng)
+            ax.set_axis_off()
         ax.set_title(f"{s['name']}: {100 * s['methods'][a.method]['rate']:.1f}%", fontsize=9)
     fig.suptitle(f"{a.method}: ground-truth points u, green if d(T(u), u') < eps, red otherwise",
                  fontsize=9)

@@ -25,19 +25,7 @@ def _rotation(elev, azim):
     return rx @ ry
 
 
-def render(V, F, colors=None, T=None, out=None, view=(15.0, 30.0), size=(800, 600),
-           background="white", ambient=0.3, title=None):
-    """Draws the mesh; returns the matplotlib Figure (and saves it to `out` if given).
-
-    V: #V x 3; F: #F x 3; colors: #V x 3 in [0, 1], or None for symmetry_colors(V, F, T)
-    (T: the vertex map), or grey without T. view: (elevation, azimuth) in degrees, the
-    mesh's y axis up (the generated shapes' convention). size: pixels.
-    """
-    import matplotlib
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-    from matplotlib.collections import PolyCollection
-
+def _check(V, F, colors, T):
     import pcofm
     V = np.asarray(V, dtype=np.float64)
     F = np.asarray(F, dtype=np.int64)
@@ -53,7 +41,14 @@ def render(V, F, colors=None, T=None, out=None, view=(15.0, 30.0), size=(800, 60
     colors = np.asarray(colors, dtype=np.float64)
     if colors.shape != (len(V), 3):
         raise pcofm._error("colors", f"expected {len(V)} x 3, got shape {colors.shape}")
+    return V, F, colors
 
+
+def draw(ax, V, F, colors=None, T=None, view=(15.0, 30.0), ambient=0.3, aspect=1.0):
+    """Draws the shaded mesh into a 2-D matplotlib Axes (see render for the arguments);
+    aspect: the axes' width / height, to frame the mesh."""
+    from matplotlib.collections import PolyCollection
+    V, F, colors = _check(V, F, colors, T)
     P = (V - V.mean(axis=0)) @ _rotation(*view).T  # camera looks down -z
     tri = P[F]
     normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
@@ -64,22 +59,36 @@ def render(V, F, colors=None, T=None, out=None, view=(15.0, 30.0), size=(800, 60
     shade = ambient + (1 - ambient) * np.abs(normals[:, 2])
     face_colors = np.clip(colors[faces].mean(axis=1) * shade[:, None], 0, 1)
     order = np.argsort(tri[:, :, 2].mean(axis=1))  # far to near (larger z is nearer)
-
-    dpi = 100
-    fig = plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
-    ax = fig.add_axes([0, 0, 1, 1])
-    ax.set_facecolor(background)
-    fig.patch.set_facecolor(background)
     ax.add_collection(PolyCollection(tri[order][:, :, :2], facecolors=face_colors[order],
                                      edgecolors="none", antialiased=False))
     lo, hi = P[:, :2].min(axis=0), P[:, :2].max(axis=0)
     pad = 0.05 * (hi - lo).max()
-    aspect = size[0] / size[1]
     cx, cy = (lo + hi) / 2
     half_h = max((hi[1] - lo[1]) / 2, (hi[0] - lo[0]) / 2 / aspect) + pad
     ax.set_xlim(cx - half_h * aspect, cx + half_h * aspect)
     ax.set_ylim(cy - half_h, cy + half_h)
     ax.set_axis_off()
+
+
+def render(V, F, colors=None, T=None, out=None, view=(15.0, 30.0), size=(800, 600),
+           background="white", ambient=0.3, title=None):
+    """Draws the mesh; returns the matplotlib Figure (and saves it to `out` if given).
+
+    V: #V x 3; F: #F x 3; colors: #V x 3 in [0, 1], or None for symmetry_colors(V, F, T)
+    (T: the vertex map), or grey without T. view: (elevation, azimuth) in degrees, the
+    mesh's y axis up (the generated shapes' convention). size: pixels.
+    """
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    V, F, colors = _check(V, F, colors, T)
+    dpi = 100
+    fig = plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
+    ax = fig.add_axes([0, 0, 1, 1])
+    ax.set_facecolor(background)
+    fig.patch.set_facecolor(background)
+    draw(ax, V, F, colors, view=view, ambient=ambient, aspect=size[0] / size[1])
     if title:
         ax.text(0.02, 0.97, title, transform=ax.transAxes, va="top", fontsize=10)
     if out is not None:
