@@ -80,5 +80,54 @@ TEST(CliBench, GroundTruthInTheBodyNumberingIsDetectedAndScored) {
   EXPECT_NE(err.find("--gt-numbering"), std::string::npos) << err;
 }
 
+TEST(CliBench, ManifestBenchmarksAnyDataSetWithPairs) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir.File("scans/truth"));
+  ShapeOptions o;
+  o.target_vertices = 1200;
+  std::string manifest = "# a data set of our own\nclass,mesh,pairs\n";
+  for (const char* kind : {"animal", "humanoid"}) {
+    const GeneratedShape g = MakeShape(kind, o);
+    SaveMesh(dir.File(std::string("scans/") + kind + "_1.off.xz"), g.mesh);
+    std::string pairs;
+    for (int v = 0; v < g.mesh.num_vertices(); v += 30)
+      pairs += std::to_string(v) + " " + std::to_string(g.symmetry[static_cast<size_t>(v)]) + "\n";
+    testing::WriteFile(dir.File(std::string("scans/truth/") + kind + ".pairs"), pairs);
+    manifest +=
+        std::string(kind) + ",scans/" + kind + "_1.off.xz,\"scans/truth/" + kind + ".pairs\"\n";
+  }
+  testing::WriteFile(dir.File("m.csv"), manifest);
+  const std::string cmd = std::string(PCOFM_CLI) + " bench --manifest " + dir.File("m.csv") +
+                          " --methods ours --quiet --set basis.k=40 --out " + dir.File("R");
+  std::string out, err;
+  ASSERT_EQ(testing::RunCommand(cmd, &out, &err), 0) << err;
+  for (const char* name : {"animal_1", "humanoid_1"}) {
+    const json r = ShapeResult(dir.File("R"), name);
+    EXPECT_EQ(r["class"], std::string(name).substr(0, std::string(name).size() - 2));
+    EXPECT_GE(r["methods"]["ours"]["rate"].get<double>(), 0.9) << name;
+  }
+  // Errors name the manifest's line.
+  testing::WriteFile(dir.File("bad.csv"), "mesh,class\nscans/animal_1.off.xz,animal\n");
+  EXPECT_EQ(testing::RunCommand(std::string(PCOFM_CLI) + " bench --manifest " +
+                                    dir.File("bad.csv") + " --out " + dir.File("B"),
+                                &out, &err),
+            1);
+  EXPECT_NE(err.find("bad.csv:1: the header must name the columns mesh and pairs"),
+            std::string::npos)
+      << err;
+  testing::WriteFile(dir.File("dup.csv"),
+                     "mesh,pairs\nscans/animal_1.off.xz,scans/truth/animal.pairs\n"
+                     "scans/truth/../animal_1.off.xz,scans/truth/animal.pairs\n");
+  EXPECT_EQ(testing::RunCommand(std::string(PCOFM_CLI) + " bench --manifest " +
+                                    dir.File("dup.csv") + " --out " + dir.File("B"),
+                                &out, &err),
+            1);
+  EXPECT_NE(err.find("dup.csv:3: a second shape named 'animal_1'"), std::string::npos) << err;
+  EXPECT_EQ(testing::RunCommand(std::string(PCOFM_CLI) + " bench --manifest " + dir.File("m.csv") +
+                                    " --dataset tosca --out " + dir.File("B"),
+                                &out, &err),
+            2);
+}
+
 }  // namespace
 }  // namespace pcofm

@@ -33,7 +33,8 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-const char kUsage[] = R"(usage: pcofm bench --dataset tosca|scape --gt u|kim [--data-dir DIR]
+const char kUsage[] =
+    R"(usage: pcofm bench (--dataset tosca|scape --gt u|kim [--data-dir DIR] | --manifest FILE.csv)
                    [--methods LIST] [--jobs N] [--out DIR] [--shard I/N]
                    [--only NAMES] [--classes NAMES] [--resume]
                    [--gt-numbering auto|input|component]
@@ -47,6 +48,11 @@ d(T(u), u'); a shape's correspondence rate is the fraction of points with error
 
   --data-dir DIR    benchmark data (default $PCOFM_DATA_DIR, else ../shared/data)
   --dataset NAME    tosca or scape
+  --manifest FILE   any data set instead: a CSV with a header naming the columns
+                    mesh, pairs and (optionally) class, one row per shape (its mesh,
+                    its ground-truth pairs "u u'" per line, its class); paths
+                    relative to FILE's directory. Shape names are the mesh stems.
+                    (pairs numbered as --gt-numbering says)
   --gt NAME         u (the augmented benchmark, TOSCA without gorilla) or kim
   --methods LIST    comma-separated, default ours,ours-novote,paper,ls,ir:
                       ours         the default pipeline (docs/pipeline.md)
@@ -392,6 +398,7 @@ int RunBench(const std::vector<std::string>& args) {
   const auto merge = p.Values("--merge");
   const char* env = std::getenv("PCOFM_DATA_DIR");
   const std::string data_dir = p.Value("--data-dir", env ? env : "../shared/data");
+  const std::string manifest = p.Value("--manifest", "");
   const std::string dataset = p.Value("--dataset", "");
   const std::string gt = p.Value("--gt", "");
   const std::string methods_arg = p.Value("--methods", "ours,ours-novote,paper,ls,ir");
@@ -468,7 +475,10 @@ int RunBench(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (!extra_merge.empty()) throw UsageError("bench: unexpected argument '" + extra_merge[0] + "'");
-  if (dataset.empty() || gt.empty()) throw UsageError("bench: --dataset and --gt are required");
+  if (!manifest.empty() && (!dataset.empty() || !gt.empty()))
+    throw UsageError("bench: --manifest replaces --dataset and --gt");
+  if (manifest.empty() && (dataset.empty() || gt.empty()))
+    throw UsageError("bench: --dataset and --gt (or --manifest FILE) are required");
   if (jobs < 1 || jobs > 64) throw Error("--jobs", "must be between 1 and 64");
   int shard_i = 0, shard_n = 1;
   if (!shard.empty()) {
@@ -476,7 +486,7 @@ int RunBench(const std::vector<std::string>& args) {
         shard_i < 0 || shard_i >= shard_n)
       throw Error("--shard", "expected I/N with 0 <= I < N, got '" + shard + "'");
   }
-  if (out.empty()) out = "bench-" + dataset + "-" + gt;
+  if (out.empty()) out = manifest.empty() ? "bench-" + dataset + "-" + gt : "bench-manifest";
 
   DetectOptions base;
   if (!options_file.empty()) LoadDetectOptions(options_file, &base);
@@ -487,7 +497,8 @@ int RunBench(const std::vector<std::string>& args) {
   }
   if (jobs > 1) base.num_threads = 1;  // the jobs use the cores
 
-  std::vector<BenchmarkShape> all = ListBenchmarkShapes(data_dir, dataset, gt);
+  std::vector<BenchmarkShape> all = manifest.empty() ? ListBenchmarkShapes(data_dir, dataset, gt)
+                                                     : ReadBenchmarkManifest(manifest);
   std::vector<BenchmarkShape> shapes;
   for (size_t i = 0; i < all.size(); ++i) {
     if (static_cast<int>(i % shard_n) != shard_i) continue;
@@ -571,7 +582,8 @@ int RunBench(const std::vector<std::string>& args) {
 
   // The summary covers every shape result in the directory (earlier shards too).
   std::vector<json> everything = ReadShapeResults(outdir);
-  const std::string title = "pcofm bench: " + dataset + ", ground truth " + gt;
+  const std::string title = manifest.empty() ? "pcofm bench: " + dataset + ", ground truth " + gt
+                                             : "pcofm bench: manifest " + manifest;
   WriteSummary(outdir, everything, method_names, title);
   const double el = std::chrono::duration<double>(Clock::now() - t0).count();
   std::fprintf(stderr, "pcofm: %zu shapes in %s (%d jobs); results in %s\n", shapes.size(),

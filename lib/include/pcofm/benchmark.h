@@ -1,4 +1,5 @@
-// pcofm/benchmark.h - the TOSCA and SCAPE symmetry benchmarks, as files.
+// pcofm/benchmark.h - the TOSCA and SCAPE symmetry benchmarks, and any other data set
+// listed in a manifest, as files.
 //
 // Layout read (see ../shared/data/README.md of the project's benchmark data):
 //   DIR/tosca/<class><pose>.off.xz      80 meshes in 9 classes
@@ -29,5 +30,15 @@ struct BenchmarkShape {
 std::vector<BenchmarkShape> ListBenchmarkShapes(const std::string& data_dir,
                                                 const std::string& dataset,
                                                 const std::string& ground_truth);
+
+// Any data set with ground-truth pairs, from a CSV manifest: a header naming the
+// columns mesh, pairs and (optional) class, in any order, then one row per shape
+// (the mesh file, its pairs file "u u'" per line, its class; paths relative to the
+// manifest's directory unless absolute). Shape names are the mesh files' stems
+// ("scan_07" for scans/scan_07.ply.xz); without a class column the class is "all".
+// Blank lines and lines starting with # are skipped; fields may be double-quoted.
+// \throw pcofm::Error(path or "path:line", problem) for a missing column, a row with
+//        the wrong number of fields, a missing file or two shapes with one name.
+std::vector<BenchmarkShape> ReadBenchmarkManifest(const std::string& path);
 
 }  // namespace pcofm
