@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -11,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "pcofm/laplacian.h"
 #include "pcofm/mesh_io.h"
 #include "pcofm/npy.h"
 #include "pcofm/shapes.h"
@@ -237,6 +239,49 @@ TEST_F(DetectOutputs, BatchRefusesCollidingNamesAndPerFileOutputs) {
             2);
   EXPECT_EQ(RunCommand(kCli + " detect " + a.File("m.off") + " --jobs 2", nullptr, &err), 2);
   EXPECT_THAT(err, HasSubstr("--jobs needs --out-dir"));
+}
+
+TEST(EvaluatePly, PerVertexErrorAgainstATruthMap) {
+  TempDir dir;
+  ShapeOptions o;
+  o.target_vertices = 1200;
+  const GeneratedShape g = MakeShape("animal", o);  // symmetry: x -> -x
+  SaveMesh(dir.File("a.off"), g.mesh);
+  const int n = g.mesh.num_vertices();
+  std::string truth, identity;
+  for (int v = 0; v < n; ++v) {
+    truth += std::to_string(g.symmetry[static_cast<size_t>(v)]) + "\n";
+    identity += std::to_string(v) + "\n";
+  }
+  testing::WriteFile(dir.File("truth.map"), truth);
+  testing::WriteFile(dir.File("identity.map"), identity);
+  std::string err;
+  // The identity is wrong by |x_v - x_T(v)| = 2 |x_v| at every vertex.
+  ASSERT_EQ(
+      RunCommand(kCli + " evaluate " + dir.File("a.off") + " --map " + dir.File("identity.map") +
+                     " --truth " + dir.File("truth.map") + " --out-ply " + dir.File("e.ply"),
+                 nullptr, &err),
+      0)
+      << err;
+  const std::string text = testing::ReadFile(dir.File("e.ply"));
+  ASSERT_THAT(text, HasSubstr("property float quality\nproperty float error\n"));
+  const double area = SurfaceArea(g.mesh.V, g.mesh.F);
+  const double eps = std::sqrt(area / (20 * M_PI));
+  std::istringstream in(text.substr(text.find("end_header\n") + 11));
+  for (int v = 0; v < n; ++v) {
+    std::string line;
+    ASSERT_TRUE(std::getline(in, line));
+    std::istringstream row(line);
+    std::vector<double> f;
+    for (double x; row >> x;) f.push_back(x);
+    ASSERT_EQ(f.size(), 8u) << line;
+    EXPECT_NEAR(f[7], 2 * std::abs(g.mesh.V(v, 0)) / eps, 1e-4) << v;
+  }
+  EXPECT_EQ(RunCommand(kCli + " evaluate " + dir.File("a.off") + " --map " + dir.File("truth.map") +
+                           " --truth " + dir.File("truth.map") + " --out-ply " + dir.File("e.off"),
+                       nullptr, &err),
+            1);
+  EXPECT_THAT(err, HasSubstr("needs a .ply"));
 }
 
 TEST(Verbose, FlagsAnywhereTurnOnTheLibraryLog) {
