@@ -291,8 +291,9 @@ std::vector<std::string> ExpandInputs(const std::vector<std::string>& positional
     std::error_code ec;
     if (p != "-" && fs::is_directory(p, ec)) {
       std::vector<std::string> found;
+      std::error_code entry;  // an entry that cannot be stat'ed is not a mesh
       for (const auto& e : fs::directory_iterator(p, ec))
-        if (e.is_regular_file(ec) && IsMeshName(e.path().string()))
+        if (e.is_regular_file(entry) && IsMeshName(e.path().string()))
           found.push_back(e.path().string());
       if (ec) throw Error(p, "cannot list the directory: " + ec.message());
       if (found.empty()) throw Error(p, "no mesh files (.off, .obj, .ply, .stl, optionally .xz)");
@@ -383,8 +384,9 @@ int RunBatch(const std::vector<std::string>& inputs, const LoadOptions& load,
       out.report = base + ".json";
       if (ply) out.ply = base + ".ply";
       const auto t0 = std::chrono::steady_clock::now();
+      std::error_code own;  // per thread: the shared ec is not
       if (!force && ReadFinished(out.map, out.report, &row) &&
-          (!ply || fs::is_regular_file(out.ply, ec))) {
+          (!ply || fs::is_regular_file(out.ply, own))) {
         row.status = "skipped";
       } else {
         try {
