@@ -12,7 +12,7 @@ PCOFM_PACKAGES=(
   libcgal-dev libsuitesparse-dev libnanoflann-dev liblzma-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-scipy
-  python3-venv python3-pip python3-setuptools python3-distributed
+  python3-venv python3-pip python3-setuptools python3-wheel python3-distributed
 )
 
 pcofm_install_deps() {
