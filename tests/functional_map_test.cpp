@@ -1,4 +1,5 @@
 #include "pcofm/functional_map.h"
+#include "support/random_matrices.h"
 
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
@@ -13,15 +14,9 @@
 namespace pcofm {
 namespace {
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using testing::Gaussian;
 
-Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
-  return M;
-}
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Checks df/dC against central differences in every entry (and a random direction).
 template <typename F>

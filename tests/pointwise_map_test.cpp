@@ -1,4 +1,5 @@
 #include "pcofm/pointwise_map.h"
+#include "support/random_matrices.h"
 
 #include <gtest/gtest.h>
 #include <Eigen/Cholesky>
@@ -14,13 +15,7 @@
 namespace pcofm {
 namespace {
 
-Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
-  return M;
-}
+using testing::Gaussian;
 
 std::vector<int> BruteForceNearest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& Q) {
   std::vector<int> out(Q.rows());

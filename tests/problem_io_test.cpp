@@ -12,21 +12,16 @@
 #include "pcofm/problem_io.h"
 #include "pcofm/solvers.h"
 #include "support/mesh_fixtures.h"
+#include "support/random_matrices.h"
 #include "support/testing.h"
 
 namespace pcofm {
 namespace {
 
+using testing::Gaussian;
+
 using testing::TempDir;
 using testing::WriteFile;
-
-Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
-  return M;
-}
 
 // A .npy file as numpy writes it by default: C order, header padded to 64 bytes.
 std::string COrderNpy(const std::string& descr, int rows, int cols, const void* data,

@@ -2,6 +2,7 @@
 // per-term derivative checks (derivative_check.h): every built-in term, a user term
 // with and one without a Hessian product, both W structures, both components.
 #include "pcofm/riemannian_hessian.h"
+#include "support/random_matrices.h"
 
 #include <gtest/gtest.h>
 
@@ -16,22 +17,10 @@
 namespace pcofm {
 namespace {
 
+using testing::Gaussian;
+using testing::RandomOrthogonal;
+
 using RowMatrix = OrthogonalGroupManifold::RowMatrix;
-
-Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
-  return M;
-}
-
-Eigen::MatrixXd RandomOrthogonal(int n, int det, std::mt19937& rng) {
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Gaussian(n, n, rng));
-  Eigen::MatrixXd Q = qr.householderQ();
-  if ((Q.determinant() > 0) != (det > 0)) Q.col(0) *= -1.0;
-  return Q;
-}
 
 Eigen::MatrixXd RandomSkew(int n, std::mt19937& rng) {
   const Eigen::MatrixXd M = Gaussian(n, n, rng);

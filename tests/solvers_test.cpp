@@ -1,4 +1,5 @@
 #include "pcofm/solvers.h"
+#include "support/random_matrices.h"
 
 #include <gtest/gtest.h>
 
@@ -12,20 +13,8 @@
 namespace pcofm {
 namespace {
 
-Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
-  return M;
-}
-
-Eigen::MatrixXd RandomOrthogonal(int n, int det, std::mt19937& rng) {
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Gaussian(n, n, rng));
-  Eigen::MatrixXd Q = qr.householderQ();
-  if ((Q.determinant() > 0) != (det > 0)) Q.col(0) *= -1.0;
-  return Q;
-}
+using testing::Gaussian;
+using testing::RandomOrthogonal;
 
 // Plus(C, d) on the Cayley manifold for a random tangent d of the given norm.
 Eigen::MatrixXd Perturb(const Eigen::MatrixXd& C, double norm, std::mt19937& rng) {

@@ -9,9 +9,12 @@
 #include "pcofm/derivative_check.h"
 #include "pcofm/functional_map.h"
 #include "pcofm/solvers.h"
+#include "support/random_matrices.h"
 
 namespace pcofm {
 namespace {
+
+using testing::Gaussian;
 
 // BEGIN docs/solvers.md user term
 // Pull C towards a prior map P: f(C) = ||C - P||_F^2, gradient 2 (C - P).
@@ -48,14 +51,6 @@ pcofm::SolverResult SolveWithPrior(const Eigen::MatrixXd& A, const Eigen::Matrix
   return pcofm::OptimizeMap(problem, options);
 }
 // END docs/solvers.md user term
-
-Eigen::MatrixXd Gaussian(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (int j = 0; j < cols; ++j)
-    for (int i = 0; i < rows; ++i) M(i, j) = normal(rng);
-  return M;
-}
 
 TEST(UserTerm, DocsExampleSolvesAndReportsTheTerm) {
   std::mt19937 rng(3);
