@@ -1,7 +1,7 @@
 // Shapes without a clean answer (issue 6): a sphere (a continuum of mirrors), a
 // vase (a surface of revolution: every plane through the axis), a random blob
 // (no mirror at all) and a table (two mirrors, x and y). `pcofm detect` must
-// return in bounded time. For the sphere and the blob it must say not to trust
+// return (ctest's TIMEOUT bounds the time). For the sphere and the blob it must say not to trust
 // the map: exit status 3, a confidence below 0.5 in the report. The vase may
 // answer with one of its mirrors (any plane through the axis), which the test
 // then checks, or exit 3. The
@@ -104,7 +104,8 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
               s.kind.c_str(), status, confidence, r.value("path", "?").c_str(),
               r.value("involution_rate", -1.0), r.value("distortion", -1.0), seconds);
   EXPECT_EQ(status == 0, confidence >= 0.5);
-  EXPECT_LT(seconds, 120);  // bounded: a few seconds on 2 cores
+  // Bounded time is ctest's TIMEOUT (tests/CMakeLists.txt): a wall-clock assertion here
+  // failed under ASan on a loaded machine (123 s), and speed belongs in benchmarks.
   const Mesh m = LoadMesh(mesh);
   const std::vector<int> map = ReadMap(found);
   const double reversal = OrientationReversal(m, map);
