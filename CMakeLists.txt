@@ -31,6 +31,7 @@ find_package(spectra REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)  # options files (options.h)
 find_package(LibLZMA REQUIRED)
 find_package(Threads REQUIRED)
 # CHOLMOD (SuiteSparse) ships no CMake config on Debian 12.

@@ -14,7 +14,7 @@ target_link_libraries(pcofm
   PUBLIC pcofm_manifolds Eigen3::Eigen Ceres::ceres
   PRIVATE $<BUILD_INTERFACE:pcofm_warnings> $<BUILD_INTERFACE:Spectra::Spectra> CGAL::CGAL glog::glog
           $<BUILD_INTERFACE:nanoflann::nanoflann> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-          LibLZMA::LibLZMA $<BUILD_INTERFACE:pcofm_cholmod> Threads::Threads)
+          LibLZMA::LibLZMA yaml-cpp $<BUILD_INTERFACE:pcofm_cholmod> Threads::Threads)
 get_target_property(_pcofm_type pcofm TYPE)
 if(_pcofm_type STREQUAL "STATIC_LIBRARY")
   target_link_libraries(pcofm INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:pcofm::cholmod>>)

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "pcofm/error.h"
 
@@ -82,6 +86,138 @@ TEST(DetectOptions, JsonNestedAndFlatAndYaml) {
   }
   EXPECT_THROW(ParseDetectOptions("{not json", "x.json", false, &a), Error);
   EXPECT_THROW(ParseDetectOptions("voting\n", "x.yaml", true, &a), Error);
+}
+
+// Issue 14: these members had no name before the fields were declared beside the structs.
+TEST(DetectOptions, EveryStageFieldIsReachableByName) {
+  DetectOptions o;
+  SetDetectOption(&o, "basis.sigma", "-0.001");
+  SetDetectOption(&o, "basis.check_multiplicity", "false");
+  SetDetectOption(&o, "hks.normalize", "false");
+  SetDetectOption(&o, "wks.normalize", "false");
+  SetDetectOption(&o, "agd.normalize", "false");
+  SetDetectOption(&o, "sdf.max_samples", "123");
+  SetDetectOption(&o, "clean.orient_faces", "false");
+  SetDetectOption(&o, "solver.retraction", "exponential");
+  SetDetectOption(&o, "solver.determinant", "-1");
+  SetDetectOption(&o, "solver.lbfgs_rank", "7");
+  SetDetectOption(&o, "solver.parameter_tolerance", "1e-9");
+  SetDetectOption(&o, "solver.wen_yin.memory", "0.5");
+  SetDetectOption(&o, "solver.zoomout.step", "3");
+  SetDetectOption(&o, "solver.zoomout.search.method", "brute-force");
+  SetDetectOption(&o, "solver.icp.sample_seed", "4000000000");
+  EXPECT_DOUBLE_EQ(o.basis.sigma, -0.001);
+  EXPECT_FALSE(o.basis.check_multiplicity);
+  EXPECT_FALSE(o.hks.normalize);
+  EXPECT_FALSE(o.wks.normalize);
+  EXPECT_FALSE(o.agd.normalize);
+  EXPECT_EQ(o.sdf.max_samples, 123);
+  EXPECT_FALSE(o.clean.orient_faces);
+  EXPECT_EQ(o.solver.retraction, OrthogonalGroupManifold::Retraction::kExponential);
+  EXPECT_EQ(o.solver.determinant, -1);
+  EXPECT_EQ(o.solver.lbfgs_rank, 7);
+  EXPECT_DOUBLE_EQ(o.solver.parameter_tolerance, 1e-9);
+  EXPECT_DOUBLE_EQ(o.solver.wen_yin.memory, 0.5);
+  EXPECT_EQ(o.solver.zoomout.step, 3);
+  EXPECT_EQ(o.solver.zoomout.search.method, NearestNeighborMethod::kBruteForce);
+  EXPECT_EQ(o.solver.icp.sample_seed, 4000000000u);
+  // Every listed name is unique, and every field changed above is listed with its range.
+  std::set<std::string> names;
+  for (const auto& info : ListDetectOptions()) {
+    EXPECT_TRUE(names.insert(info.name).second) << info.name;
+    if (info.type == "int" || info.type == "double") {
+      EXPECT_FALSE(info.range.empty()) << info.name;
+    }
+  }
+  EXPECT_EQ(names.count("solver.zoomout.search.kdtree_dims"), 1u);
+}
+
+TEST(DetectOptions, ValuesOutsideTheRangeAreErrorsNamingTheField) {
+  DetectOptions o;
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"basis.k", "0"},
+           {"voting.vote_fraction", "1.5"},
+           {"lambda", "-1"},
+           {"solver.determinant", "2"},
+           {"basis.sigma", "0.5"},
+           {"solver.trust_region.acceptance", "0"},
+           {"pairs.max_points", "13"}}) {
+    try {
+      SetDetectOption(&o, name, value);
+      FAIL() << name << " = " << value;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.subject(), name);
+      EXPECT_NE(e.problem().find("must be"), std::string::npos) << e.problem();
+    }
+  }
+  EXPECT_TRUE(o.IsValid());  // nothing was set
+  // A struct filled in code is checked by IsValid, which names the first bad field.
+  std::string error;
+  o.voting.vote_fraction = 2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error.rfind("voting.vote_fraction: must be in [0, 1]", 0), 0u) << error;
+  o = DetectOptions();
+  o.basis.ncv = 50;  // must exceed k = 100
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error.rfind("basis.ncv:", 0), 0u) << error;
+  try {
+    CheckDetectOptions(o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "basis.ncv");
+  }
+  o = DetectOptions();
+  o.solver.solver = static_cast<SolverType>(99);
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error.rfind("solver.name:", 0), 0u) << error;
+}
+
+TEST(DetectOptions, PaperDiffersFromTheDefaultOnlyWhereThePaperDoes) {
+  const DetectOptions ours, paper = DetectOptions::Paper();
+  EXPECT_TRUE(paper.IsValid());
+  std::set<std::string> different;
+  for (const auto& info : ListDetectOptions())
+    if (GetDetectOption(paper, info.name) != GetDetectOption(ours, info.name))
+      different.insert(info.name);
+  const std::set<std::string> expected = {
+      "pairs.selection",          "pairs.pair_wks_threshold", "refine_zoomout",
+      "restrict_to_parts",        "retry_unreliable",         "separate_parts.enabled",
+      "orientation_weight"};
+  EXPECT_EQ(different, expected);
+  EXPECT_EQ(paper.pairs.selection, PairSelection::kUnionOfAmbiguous);
+  EXPECT_EQ(paper.basis.k, 100);
+  EXPECT_DOUBLE_EQ(paper.lambda, 0.1);
+}
+
+TEST(DetectOptions, YamlFlowMapsAndQuotedHashes) {
+  DetectOptions o;
+  ParseDetectOptions("basis: {k: 60, solver: \"sparselu\"}  # a comment\n"
+                     "voting:\n  asym_factor: 0.05 # another\n",
+                     "f.yaml", true, &o);
+  EXPECT_EQ(o.basis.k, 60);
+  EXPECT_EQ(o.basis.solver, ShiftInvertSolver::kSparseLU);
+  EXPECT_DOUBLE_EQ(o.voting.asym_factor, 0.05);
+  // '#' inside quotes is part of the value, not a comment: the value is quoted whole.
+  try {
+    ParseDetectOptions("solver:\n  name: \"wen#yin\"\n", "f.yaml", true, &o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "solver.name");
+    EXPECT_NE(e.problem().find("'wen#yin'"), std::string::npos) << e.problem();
+  }
+  try {
+    ParseDetectOptions("basis: {k: [1, 2]}\n", "f.yaml", true, &o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "basis.k");
+  }
+  try {
+    ParseDetectOptions("basis: {k: 60\n", "f.yaml", true, &o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "f.yaml");
+    EXPECT_NE(e.problem().find("invalid YAML"), std::string::npos) << e.problem();
+  }
 }
 
 TEST(DetectOptions, ToJsonParsesBackToTheSameOptions) {

@@ -90,16 +90,19 @@ struct Method {
   std::function<void(DetectOptions*)> apply;
 };
 
+// DetectOptions::Paper() on top of the user's options: the fields where the paper's
+// configuration differs from the default are set, the others keep --options / --set.
 void Paper(DetectOptions* o) {
-  o->num_hypotheses = 1;
-  o->refine_zoomout = false;
-  o->pairs.selection = PairSelection::kUnionOfAmbiguous;
-  o->pairs.pair_wks_threshold = 0;
-  o->restrict_to_parts = false;
-  o->solver.max_iterations = SolverOptions{}.max_iterations;  // to convergence, no ZoomOut after
-  o->retry_unreliable = false;
-  o->separate_parts.enabled = false;
-  o->orientation_weight = 0;
+  static const std::vector<std::pair<std::string, std::string>> differences = [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    const DetectOptions ours, paper = DetectOptions::Paper();
+    for (const auto& info : ListDetectOptions()) {
+      const std::string v = GetDetectOption(paper, info.name);
+      if (v != GetDetectOption(ours, info.name)) out.emplace_back(info.name, v);
+    }
+    return out;
+  }();
+  for (const auto& [name, value] : differences) SetDetectOption(o, name, value);
 }
 
 std::vector<Method> AllMethods() {

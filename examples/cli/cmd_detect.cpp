@@ -480,9 +480,11 @@ int RunDetect(const std::vector<std::string>& args) {
   const std::string format = p.Value("--format", "");
   if (list) {
     p.Finish();
-    for (const auto& o : ListDetectOptions())
-      std::printf("%-36s %-10s %-12s %s\n", o.name.c_str(), o.type.c_str(), o.default_value.c_str(),
-                  o.description.c_str());
+    for (const auto& o : ListDetectOptions()) {
+      const std::string range = o.range.empty() || o.range == "any" ? "" : " (" + o.range + ")";
+      std::printf("%-36s %-10s %-12s %s%s\n", o.name.c_str(), o.type.c_str(),
+                  o.default_value.c_str(), o.description.c_str(), range.c_str());
+    }
     return kExitOk;
   }
   const bool batch_inputs = !list_file.empty();
@@ -509,6 +511,7 @@ int RunDetect(const std::vector<std::string>& args) {
     if (threads < 1) throw Error("--threads", "must be at least 1");
     options.num_threads = threads;
   }
+  CheckDetectOptions(options);  // one line naming the bad field, before any work
   if (print) {
     std::cout << DetectOptionsToJson(options) << "\n";
     return kExitOk;

@@ -17,6 +17,7 @@
 #include "pcofm/functional_map.h"
 #include "pcofm/geodesics.h"
 #include "pcofm/laplacian.h"
+#include "pcofm/options.h"
 #include "pcofm/orientation.h"
 #include "pcofm/pointwise_map.h"
 
@@ -261,6 +262,7 @@ PreparedShape::PreparedShape(PreparedShape&&) noexcept = default;
 PreparedShape& PreparedShape::operator=(PreparedShape&&) noexcept = default;
 
 PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
+  CheckDetectOptions(o);
   PreparedShape ctx;
   StageClock clock(&ctx.timings, &o.progress);
 
@@ -659,8 +661,7 @@ SymmetryResult DetectOnce(const PreparedShape& ctx, const DetectOptions& o, cons
 }  // namespace
 
 SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
-  if (o.retry_unreliable && !(o.retry_distortion_factor > 0))
-    throw Error("retry_distortion_factor", "must be positive");
+  CheckDetectOptions(o);
   const auto t_total = Clock::now();
   const SharedWork sw = ComputeSharedWork(ctx, o);
   SymmetryResult first = DetectOnce(ctx, o, sw);

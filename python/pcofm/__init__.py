@@ -60,7 +60,7 @@ __all__ = [
     "SymmetryResult", "agd", "cotangent_stiffness_triplets", "default_options",
     "detect_symmetry", "eigenbasis", "functional_to_pointwise", "geodesic_distance", "hks",
     "laplacian", "list_options", "load_mesh", "lumped_mass", "make_shape", "optimize_map",
-    "orthogonality_error", "pointwise_to_functional", "prepare_shape", "project_to_orthogonal",
+    "orthogonality_error", "paper_options", "pointwise_to_functional", "prepare_shape", "project_to_orthogonal",
     "refine", "save_mesh", "sdf", "shape_kinds", "solver_names", "surface_area", "symmetry_colors",
     "wks",
 ]
@@ -115,6 +115,12 @@ def _options_text(options=None, keywords=None, prefix=""):
 def default_options(options=None, **keywords):
     """Every option as a nested dict: the defaults with `options` / keywords applied."""
     return _json.loads(_pcofm._options_json(_options_text(options, keywords)))
+
+
+def paper_options():
+    """Algorithm 1 as published (DetectOptions::Paper()), as a nested dict of every
+    option: ``detect_symmetry(V, F, options=pcofm.paper_options())``."""
+    return _json.loads(_pcofm._paper_options_json())
 
 
 def load_mesh(path, format="auto", index_dtype="int32"):

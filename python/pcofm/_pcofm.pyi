@@ -178,6 +178,10 @@ def _hks(basis: Eigenbasis, options: str, normalize: bool) -> npt.NDArray[np.flo
 def _options_json(options: str, indent: int = 2) -> str:
     ...
 
+def _paper_options_json() -> str:
+    """DetectOptions::Paper() as JSON: Algorithm 1 as published."""
+    ...
+
 def _prepare_shape(V: npt.ArrayLike, F: npt.ArrayLike, options: str) -> PreparedShape:
     ...
 
@@ -204,7 +208,7 @@ from each source (#V x len(sources)). method: heat (default), dijkstra or exact.
     ...
 
 def list_options() -> list:
-    """Every option of detect_symmetry: [{name, type, default, description}], in a stable order."""
+    """Every option of detect_symmetry: [{name, type, default, description, range}], in a stable order."""
     ...
 
 def load_mesh(path: str, format: str = 'auto') -> tuple:

@@ -117,12 +117,16 @@ void BindPipeline(py::module_& m) {
           d["type"] = o.type;
           d["default"] = o.default_value;
           d["description"] = o.description;
+          d["range"] = o.range;
           out.append(d);
         }
         return out;
       },
-      "Every option of detect_symmetry: [{name, type, default, description}], in a stable "
-      "order.");
+      "Every option of detect_symmetry: [{name, type, default, description, range}], in a "
+      "stable order.");
+  m.def(
+      "_paper_options_json", [] { return DetectOptionsToJson(DetectOptions::Paper(), -1); },
+      "DetectOptions::Paper() as JSON: Algorithm 1 as published.");
   m.def(
       "_options_json",
       [](const std::string& options, int indent) {

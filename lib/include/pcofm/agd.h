@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "pcofm/geodesics.h"
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -29,6 +30,16 @@ struct AgdOptions {
   GeodesicMethod method = GeodesicMethod::kDijkstra;
   bool normalize = true;  // divide by the maximum, so AGD is in (0, 1]
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, AgdOptions& o) {
+  f.Int("num_sources", &o.num_sources, "AGD farthest-point sources", Bounds::AtLeast(1));
+  f.Choice("method", &o.method, "how AGD measures distances",
+           {{"dijkstra", GeodesicMethod::kDijkstra},
+            {"heat", GeodesicMethod::kHeat},
+            {"exact", GeodesicMethod::kExact}});
+  f.Bool("normalize", &o.normalize, "divide by the maximum, so AGD is in (0, 1]");
+}
 
 struct AgdResult {
   Eigen::VectorXd agd;               // #V

@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "pcofm/eigenbasis.h"
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -37,6 +38,12 @@ struct SdfThresholdOptions {
   int clusters = 4;
   int iterations = 100;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, SdfThresholdOptions& o) {
+  f.Int("clusters", &o.clusters, "k-means clusters of the SDF (4)", Bounds::Between(1, 1000));
+  f.Int("iterations", &o.iterations, "k-means iterations at most", Bounds::AtLeast(1));
+}
 
 // eps_SDF: 1-D k-means of the SDF values (#V, in [0, 1]) into `clusters`
 // clusters (initialised at evenly spaced quantiles); the minimum value of the
@@ -62,6 +69,16 @@ struct RegionGrowingOptions {
   double radius_step = 0.005;  // x D
   bool use_sdf = true;         // grow while mean SDF < eps_SDF; false: always max_radius
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, RegionGrowingOptions& o) {
+  f.Double("min_radius", &o.min_radius, "smallest disk radius / max geodesic",
+           Bounds::Between(0, 1));
+  f.Double("max_radius", &o.max_radius, "largest disk radius / max geodesic",
+           Bounds::Between(0, 1));
+  f.Double("radius_step", &o.radius_step, "disk growth step / max geodesic", Bounds::Above(0, 1));
+  f.Bool("use_sdf", &o.use_sdf, "grow disks while mean SDF < eps_SDF");
+}
 
 // Grows the disks of one pair. d_source, d_target: #V distance fields from the
 // two centres (for a stationary point pass the same field twice).

@@ -32,6 +32,7 @@
 #include <Eigen/Core>
 
 #include "pcofm/eigenbasis.h"
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -40,11 +41,24 @@ struct HksOptions {
   bool normalize = true;
 };
 
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, HksOptions& o) {
+  f.Int("num_scales", &o.num_scales, "HKS time scales", Bounds::Between(1, 10000));
+  f.Bool("normalize", &o.normalize, "divide each scale by its heat trace (scaled HKS)");
+}
+
 struct WksOptions {
   int num_energies = 100;
   double variance = 6.0;
   bool normalize = true;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, WksOptions& o) {
+  f.Int("num_energies", &o.num_energies, "WKS energies", Bounds::Between(1, 10000));
+  f.Double("variance", &o.variance, "WKS variance (in energy steps)", Bounds::Positive());
+  f.Bool("normalize", &o.normalize, "Aubry's normalisation (column mean 1)");
+}
 
 Eigen::MatrixXd HeatKernelSignature(const Eigenbasis& basis, const HksOptions& options = {});
 Eigen::MatrixXd WaveKernelSignature(const Eigenbasis& basis, const WksOptions& options = {});

@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -66,6 +67,24 @@ struct EigenbasisOptions {
   // (the unmodified Spectra reference).
   bool check_multiplicity = true;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, EigenbasisOptions& o) {
+  f.Int("k", &o.k, "number of Laplace-Beltrami eigenpairs", Bounds::Between(1, 100000));
+  f.Choice("normalization", &o.normalization, "mass: W x = l M x; none: W x = l x (the paper)",
+           {{"mass", LaplacianNormalization::kLumpedMass}, {"none", LaplacianNormalization::kNone}});
+  f.Choice("solver", &o.solver, "factorisation of the shift-invert operator",
+           {{"cholmod", ShiftInvertSolver::kCholmod},
+            {"ldlt", ShiftInvertSolver::kSimplicialLDLT},
+            {"sparselu", ShiftInvertSolver::kSparseLU}});
+  f.Int("ncv", &o.ncv, "Lanczos subspace size, > k (0: automatic, max(20, 2.5 k))",
+        Bounds::AtLeast(0));
+  f.Double("tolerance", &o.tolerance, "eigensolver relative tolerance", Bounds::Above(0, 1));
+  f.Int("max_iterations", &o.max_iterations, "Lanczos restarts at most", Bounds::AtLeast(1));
+  f.Double("sigma", &o.sigma, "shift, < 0 (0: automatic, -1e-3 / trace(B))", Bounds::AtMost(0));
+  f.Bool("check_multiplicity", &o.check_multiplicity,
+         "count eigenvalues (Sylvester) and recover copies Lanczos missed");
+}
 
 struct Eigenbasis {
   Eigen::VectorXd eigenvalues;   // k

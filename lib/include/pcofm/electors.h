@@ -26,12 +26,19 @@
 
 #include "pcofm/constraints.h"
 #include "pcofm/eigenbasis.h"
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
 struct ElectorOptions {
   int max_electors_per_group = 40;  // samples per disk (evenly spread over the disk)
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, ElectorOptions& o) {
+  f.Int("max_electors_per_group", &o.max_electors_per_group, "electors per initial pair",
+        Bounds::AtLeast(1));
+}
 
 struct ElectorGroup {
   int source = -1, target = -1;               // the initial pair (s_i, s'_i)
@@ -50,6 +57,13 @@ struct CandidateOptions {
   int max_candidates = 200;
 };
 
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, CandidateOptions& o) {
+  f.Int("num_energies", &o.num_energies, "WKS energies giving candidates", Bounds::AtLeast(1));
+  f.Double("nms_radius", &o.nms_radius, "local-maximum ball / max geodesic", Bounds::Above(0, 1));
+  f.Int("max_candidates", &o.max_candidates, "candidate points at most", Bounds::AtLeast(1));
+}
+
 // Local maxima of WKS columns outside `excluded` vertices (the reliable parts).
 // V, F: the mesh (for geodesic balls along edges); wks: #V x e.
 std::vector<int> VotingCandidates(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
@@ -62,6 +76,16 @@ struct VotingOptions {
   double vote_fraction = 0.5;   // votes needed / group size
   double wks_threshold = 0.15;  // max DescriptorDifference of the pair's WKS
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, VotingOptions& o) {
+  f.Double("asym_factor", &o.asym_factor, "vote if asym < this x max geodesic (0.07)",
+           Bounds::Positive());
+  f.Double("vote_fraction", &o.vote_fraction, "votes needed / group size (0.5)",
+           Bounds::Between(0, 1));
+  f.Double("wks_threshold", &o.wks_threshold, "max WKS difference of a pair (0.15)",
+           Bounds::Positive());
+}
 
 struct VotedPair {
   int source = -1, target = -1;

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -38,6 +39,13 @@ struct ThresholdOptions {
   // gradient counts as "the first maximum" (noise on the flat part is skipped).
   double min_peak_fraction = 0.05;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, ThresholdOptions& o) {
+  f.Double("smoothing", &o.smoothing, "sorted-curve smoothing (samples)", Bounds::AtLeast(0));
+  f.Double("min_peak_fraction", &o.min_peak_fraction,
+           "gradient peak needed, as a fraction of the largest", Bounds::Between(0, 1));
+}
 
 // Sorted-curve threshold of Fig. 6. Returns the value at the first local
 // maximum of the smoothed gradient (values need not be sorted).
@@ -74,6 +82,28 @@ struct EstablishPairsOptions {
   double pair_wks_threshold = 0.15;
   double pair_wks_max = 0.5;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, EstablishPairsOptions& o) {
+  f.Bool("involutions_only", &o.involutions_only, "score involutions only, not all n! maps");
+  f.Int("max_points", &o.max_points, "above this many points, involutions only (n! maps)",
+        Bounds::Between(1, 12));
+  f.Group("threshold", &o.threshold);
+  f.Choice("selection", &o.selection,
+           "largest: the largest similar involution; union: the paper's union of ambiguous maps",
+           {{"largest", PairSelection::kLargestInvolution},
+            {"union", PairSelection::kUnionOfAmbiguous}});
+  f.Double("max_mean_distortion", &o.max_mean_distortion,
+           "largest: bound on the involution's D_iso", Bounds::Positive());
+  f.Double("union_distortion_factor", &o.union_distortion_factor,
+           "largest: other pairs join while D_iso <= factor x bound (0: off)",
+           Bounds::AtLeast(0));
+  f.Double("pair_wks_max", &o.pair_wks_max,
+           "P1 pairs between the threshold and this must be mutual best WKS matches",
+           Bounds::AtLeast(0));
+  f.Double("pair_wks_threshold", &o.pair_wks_threshold,
+           "max WKS difference of a P1 pair (<= 0: off)", Bounds::Any());
+}
 
 struct PointMapScore {
   std::vector<int> image;      // image[i] = index (into V) of T(v_i)

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -29,6 +30,15 @@ struct InvariantSetOptions {
   double radius_factor = 0.2;  // ball radius / max geodesic distance
   int max_iterations = 100;    // climbing steps per sample (a safety bound)
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, InvariantSetOptions& o) {
+  f.Int("num_samples", &o.num_samples, "farthest-point samples (the paper: 9)",
+        Bounds::Between(1, 1000));
+  f.Double("radius_factor", &o.radius_factor, "climbing ball radius / max geodesic (0.2)",
+           Bounds::Above(0, 1));
+  f.Int("max_iterations", &o.max_iterations, "climbing steps bound", Bounds::AtLeast(1));
+}
 
 struct InvariantSet {
   std::vector<int> points;              // the set V, sorted by decreasing AGD

@@ -42,6 +42,7 @@
 #include <Eigen/Core>
 
 #include "pcofm/mesh.h"
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -106,6 +107,19 @@ struct CleanOptions {
   // Non-orientable patches are left as they are.
   bool orient_faces = true;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, CleanOptions& o) {
+  f.Bool("keep_largest_component", &o.keep_largest_component,
+         "work on the largest connected component only");
+  f.Bool("remove_isolated_vertices", &o.remove_isolated_vertices, "drop vertices used by no face");
+  f.Bool("remove_duplicate_faces", &o.remove_duplicate_faces, "drop repeated faces");
+  f.Bool("remove_degenerate_faces", &o.remove_degenerate_faces, "drop zero-area faces");
+  f.Bool("split_nonmanifold_vertices", &o.split_nonmanifold_vertices,
+         "give each fan of a non-manifold vertex its own copy");
+  f.Bool("orient_faces", &o.orient_faces,
+         "orient patches consistently and closed components outwards");
+}
 
 struct CleanedMesh {
   Mesh mesh;

@@ -56,6 +56,7 @@
 #include "pcofm/invariant_set.h"
 #include "pcofm/mesh.h"
 #include "pcofm/mesh_validation.h"
+#include "pcofm/option_fields.h"
 #include "pcofm/sdf.h"
 #include "pcofm/separate_parts.h"
 #include "pcofm/solvers.h"
@@ -121,7 +122,78 @@ struct DetectOptions {
   int num_threads = 2;  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
+
+  // Algorithm 1 as published: the union of ambiguous maps, no WKS check of the pairs,
+  // no orientation terms, no ZoomOut, no part restriction, retry or separate parts;
+  // Eq. 6 solved to convergence as in every configuration. `pcofm bench --methods
+  // paper` and the tests use it.
+  static DetectOptions Paper();
+  // True if every declared field (DeclareFields below) is within its Bounds or
+  // choices and the fields agree with each other (basis.ncv > basis.k unless 0,
+  // regions.min_radius <= regions.max_radius). Otherwise false, and *error (if
+  // given) is "<dotted name>: <problem>", e.g. "basis.k: must be in [1, 100000], got 0".
+  // PrepareShape and DetectSymmetry throw pcofm::Error(<dotted name>, <problem>).
+  bool IsValid(std::string* error = nullptr) const;
 };
+
+// Every option of the detector, by name (pcofm/option_fields.h, options.h). Not
+// declared: progress (a callback) and the stages' thread counts, which follow
+// num_threads.
+template <class Fields>
+void DeclareFields(Fields& f, DetectOptions& o) {
+  f.Group("clean", &o.clean);
+  f.Group("basis", &o.basis);
+  f.Group("hks", &o.hks);
+  f.Group("wks", &o.wks);
+  f.Group("agd", &o.agd);
+  f.Group("sdf", &o.sdf);
+  f.Group("invariant_set", &o.invariant_set);  // 1.1
+  f.Group("pairs", &o.pairs);                  // 1.2
+  f.Group("sdf_threshold", &o.sdf_threshold);  // 1.3
+  f.Group("regions", &o.regions);
+  f.Int("num_strips", &o.num_strips, "rings per disk", Bounds::Between(1, 1000));
+  f.Double("voted_disk_radius", &o.voted_disk_radius, "disk radius of voted pairs / max geodesic",
+           Bounds::Above(0, 1));
+  f.Int("voted_disk_strips", &o.voted_disk_strips, "rings per voted disk",
+        Bounds::Between(1, 1000));
+  f.Group("electors", &o.electors);  // 1.5
+  f.Group("candidates", &o.candidates);
+  f.Group("voting", &o.voting);  // 2.1
+  f.Bool("use_voting", &o.use_voting, "run the voting stage (2.1-2.3)");
+  f.Double("lambda", &o.lambda, "weight of ||CR - RC||^2 (the paper: 0.1)", Bounds::AtLeast(0));
+  f.Double("descriptor_weight", &o.descriptor_weight, "weight of the HKS/WKS columns",
+           Bounds::AtLeast(0));
+  f.Double("region_weight", &o.region_weight, "weight of the initial regional columns",
+           Bounds::AtLeast(0));
+  f.Double("voted_region_weight", &o.voted_region_weight, "weight of the voted regional columns",
+           Bounds::AtLeast(0));
+  f.Double("orientation_weight", &o.orientation_weight,
+           "weight of each orientation-reversing term (0: off)", Bounds::AtLeast(0));
+  f.Int("orientation_k", &o.orientation_k, "leading block the orientation terms constrain",
+        Bounds::AtLeast(2));
+  f.Group("solver", &o.solver);  // Eq. 6
+  f.Int("num_hypotheses", &o.num_hypotheses, "invariant-set involutions tried (1: the paper)",
+        Bounds::AtLeast(1));
+  f.Int("hypothesis_k", &o.hypothesis_k, "basis size used to score hypotheses",
+        Bounds::AtLeast(2));
+  f.Bool("use_fallback", &o.use_fallback, "sign-pattern start when no pair is found");
+  f.Int("min_pairs", &o.min_pairs, "fewer symmetric pairs: fallback", Bounds::AtLeast(0));
+  f.Bool("refine_zoomout", &o.refine_zoomout, "ZoomOut refinement of C2");
+  f.Int("zoomout_start_k", &o.zoomout_start_k, "ZoomOut starts from this leading block",
+        Bounds::AtLeast(1));
+  f.Int("zoomout_step", &o.zoomout_step, "basis functions added per ZoomOut step",
+        Bounds::AtLeast(1));
+  f.Int("zoomout_samples", &o.zoomout_samples, "vertices ZoomOut works on", Bounds::AtLeast(1));
+  f.Bool("restrict_to_parts", &o.restrict_to_parts,
+         "ConvertMap searches parts in their partner part");
+  f.Group("separate_parts", &o.separate_parts);
+  f.Bool("retry_unreliable", &o.retry_unreliable,
+         "confidence < 0.5: run again with a relaxed D_iso bound, keep the better");
+  f.Double("retry_distortion_factor", &o.retry_distortion_factor,
+           "the retry's pairs.max_mean_distortion factor", Bounds::Positive());
+  f.Int("num_threads", &o.num_threads, "threads of every stage (results do not depend on it)",
+        Bounds::Between(1, 1024));
+}
 
 struct StageTime {
   std::string name;

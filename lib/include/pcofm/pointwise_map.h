@@ -48,6 +48,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -60,6 +61,20 @@ struct PointwiseMapOptions {
   int leaf_size = 16;          // kd-tree leaf size
   int num_threads = 0;         // query threads; 0 = std::thread::hardware_concurrency()
 };
+
+// num_threads is not declared: the detector sets it from DetectOptions::num_threads.
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, PointwiseMapOptions& o) {
+  f.Choice("method", &o.method, "nearest-neighbour search",
+           {{"brute-force", NearestNeighborMethod::kBruteForce},
+            {"kdtree", NearestNeighborMethod::kKdTree},
+            {"kdtree-reranked", NearestNeighborMethod::kKdTreeReranked}});
+  f.Int("kdtree_dims", &o.kdtree_dims, "kdtree-reranked: rotated coordinates in the tree",
+        Bounds::AtLeast(1));
+  f.Int("rerank_candidates", &o.rerank_candidates,
+        "kdtree-reranked: neighbours re-ranked by the full distance", Bounds::AtLeast(1));
+  f.Int("leaf_size", &o.leaf_size, "kd-tree leaf size", Bounds::AtLeast(1));
+}
 
 // For each row of `queries` (m x d) the index of the nearest row of `points` (n x d,
 // n >= 1); if `distances` is non-null it receives the m Euclidean distances.

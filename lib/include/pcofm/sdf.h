@@ -27,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -37,6 +38,18 @@ struct SdfOptions {
   int max_samples = 4000;         // faces that cast rays; 0 = every face (CGAL's sdf_values)
   int smoothing_iterations = 10;  // sampled mode: rounds of neighbour averaging
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, SdfOptions& o) {
+  f.Int("num_rays", &o.num_rays, "SDF rays per face", Bounds::Between(1, 10000));
+  f.Double("cone_angle", &o.cone_angle, "SDF cone angle (radians)",
+           Bounds::Above(0, 3.14159265358979323846));
+  f.Bool("postprocess", &o.postprocess, "every-face mode: CGAL's bilateral smoothing");
+  f.Int("max_samples", &o.max_samples, "faces that cast rays (0: every face)",
+        Bounds::AtLeast(0));
+  f.Int("smoothing_iterations", &o.smoothing_iterations,
+        "sampled mode: rounds of neighbour averaging", Bounds::AtLeast(0));
+}
 
 // V: #V x 3, F: #F x 3. Returns #V values in [0, 1], maximum 1.
 // \throw pcofm::Error("num_rays" / "cone_angle" / "max_samples" / ..., problem) for bad

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include "pcofm/option_fields.h"
 
 namespace pcofm {
 
@@ -38,6 +39,19 @@ struct SeparatePartsOptions {
   int min_anchors = 50;         // at least this many nearest body vertices
   int icp_iterations = 30;
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, SeparatePartsOptions& o) {
+  f.Bool("enabled", &o.enabled,
+         "map dropped pieces (eyes, teeth, isolated vertices) by the local mirror");
+  f.Double("cluster_radius", &o.cluster_radius,
+           "x eps: grid cell that links dropped vertices into clusters", Bounds::Positive());
+  f.Double("anchor_radius", &o.anchor_radius,
+           "x eps: body vertices around a cluster that fit its mirror", Bounds::Positive());
+  f.Int("min_anchors", &o.min_anchors, "at least this many body vertices", Bounds::AtLeast(1));
+  f.Int("icp_iterations", &o.icp_iterations,
+        "rigid ICP steps of a placed cluster onto the dropped vertices", Bounds::AtLeast(0));
+}
 
 struct SeparatePartsResult {
   std::vector<int> map;  // #V: the body map, extended to the dropped vertices

@@ -81,6 +81,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -88,6 +89,7 @@
 #include "pcofm/eigenbasis.h"
 #include "pcofm/functional_map.h"
 #include "pcofm/manifolds/orthogonal_group.h"
+#include "pcofm/option_fields.h"
 #include "pcofm/pointwise_map.h"
 
 namespace pcofm {
@@ -152,6 +154,15 @@ struct IcpOptions {
   PointwiseMapOptions search;
 };
 
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, IcpOptions& o) {
+  f.Int("iterations", &o.iterations, "ir: ICP iterations (the paper: 20)", Bounds::AtLeast(0));
+  f.Int("num_samples", &o.num_samples, "ir: vertices the ICP works on (0: all)",
+        Bounds::AtLeast(0));
+  f.Unsigned("sample_seed", &o.sample_seed, "ir: seed of the vertex sample");
+  f.Group("search", &o.search);
+}
+
 struct ZoomOutOptions {
   int start_k = 20;  // zoomout solver: size of the initial Eq. 6 solve
   int step = 1;      // basis functions added per ZoomOut iteration
@@ -160,6 +171,16 @@ struct ZoomOutOptions {
   PointwiseMapOptions search;
 };
 
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, ZoomOutOptions& o) {
+  f.Int("start_k", &o.start_k, "zoomout: size of the initial Eq. 6 solve", Bounds::AtLeast(1));
+  f.Int("step", &o.step, "zoomout: basis functions added per iteration", Bounds::AtLeast(1));
+  f.Int("num_samples", &o.num_samples, "zoomout: vertices it works on (0: all)",
+        Bounds::AtLeast(0));
+  f.Unsigned("sample_seed", &o.sample_seed, "zoomout: seed of the vertex sample");
+  f.Group("search", &o.search);
+}
+
 struct WenYinOptions {
   double initial_step = 1e-3;  // tau_0 (later steps are Barzilai-Borwein)
   double armijo = 1e-4;        // rho: sufficient decrease
@@ -167,6 +188,17 @@ struct WenYinOptions {
   double memory = 0.85;        // eta: weight of the non-monotone reference value
   int max_backtracks = 10;     // then the step is taken anyway (as in Wen & Yin's code)
 };
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, WenYinOptions& o) {
+  f.Double("initial_step", &o.initial_step, "tau_0 (later steps are Barzilai-Borwein)",
+           Bounds::Positive());
+  f.Double("armijo", &o.armijo, "rho: sufficient decrease", Bounds::Above(0, 1));
+  f.Double("backtrack", &o.backtrack, "delta: step shrink factor", Bounds::Above(0, 1));
+  f.Double("memory", &o.memory, "eta: weight of the non-monotone reference value",
+           Bounds::Between(0, 1));
+  f.Int("max_backtracks", &o.max_backtracks, "then the step is taken anyway", Bounds::AtLeast(0));
+}
 
 // riemannian-trust-region: Absil, Baker & Gallivan (2007), Algorithm 10 of Absil,
 // Mahony & Sepulchre (2008). Each outer iteration minimises the second-order model
@@ -218,6 +250,28 @@ struct TrustRegionOptions {
   double preconditioner_floor = 1e-6;
 };
 
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, TrustRegionOptions& o) {
+  f.Double("initial_radius", &o.initial_radius, "first radius (0: max_radius / 8)",
+           Bounds::AtLeast(0));
+  f.Double("max_radius", &o.max_radius, "largest radius (0: pi sqrt(k))", Bounds::AtLeast(0));
+  f.Double("acceptance", &o.acceptance, "rho': accept a step above this ratio",
+           Bounds::Above(0, 0.25));
+  f.Int("max_inner_iterations", &o.max_inner_iterations,
+        "truncated-CG iterations per step (0: k(k-1)/2)", Bounds::AtLeast(0));
+  f.Double("kappa", &o.kappa, "truncated CG stops at ||r|| <= ||r0|| min(kappa, ||r0||^theta)",
+           Bounds::Above(0, 1));
+  f.Double("theta", &o.theta, "see kappa", Bounds::Positive());
+  f.Choice("preconditioner", &o.preconditioner, "truncated-CG preconditioner",
+           {{"eigenbasis-diagonal", Preconditioner::kEigenbasisDiagonal},
+            {"diagonal", Preconditioner::kDiagonal},
+            {"none", Preconditioner::kNone}});
+  f.Double("precondition_below", &o.precondition_below,
+           "precondition once the relative gradient is below this", Bounds::AtLeast(0));
+  f.Double("preconditioner_floor", &o.preconditioner_floor,
+           "diagonal entries clamped below at this x the largest", Bounds::Above(0, 1));
+}
+
 struct SolverOptions {
   SolverType solver = SolverType::kRiemannianTrustRegion;
 
@@ -251,6 +305,45 @@ struct SolverOptions {
   bool verbose = false;  // per-iteration progress via glog (LOG(INFO)); also at VLOG level 2
   bool trace = false;    // record SolverResult::trace
 };
+
+// Not declared: basis (a pointer the caller sets), num_threads (the detector sets it
+// from DetectOptions::num_threads).
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, SolverOptions& o) {
+  std::vector<std::pair<std::string, SolverType>> solvers;
+  for (SolverType t : AllSolverTypes()) solvers.emplace_back(SolverName(t), t);
+  f.Choice("name", &o.solver, "Eq. 6 solver", solvers);
+  f.Int("max_iterations", &o.max_iterations, "solver iteration limit", Bounds::AtLeast(0));
+  f.Double("gradient_tolerance", &o.gradient_tolerance, "relative Riemannian gradient tolerance",
+           Bounds::AtLeast(0));
+  f.Double("function_tolerance", &o.function_tolerance, "relative decrease tolerance",
+           Bounds::AtLeast(0));
+  f.Double("parameter_tolerance", &o.parameter_tolerance, "relative step tolerance",
+           Bounds::AtLeast(0));
+  f.Double("max_seconds", &o.max_seconds, "time limit per solve", Bounds::Positive());
+  f.Int("determinant", &o.determinant, "0: keep the start's; +1 / -1: force that component",
+        Bounds::Between(-1, 1));
+  f.Int("start_iterations", &o.start_iterations,
+        "CG steps of the start on the whole quadratic f (0: row solve only)", Bounds::AtLeast(0));
+  f.Choice("retraction", &o.retraction, "retraction of the orthogonal-group manifold",
+           {{"cayley", OrthogonalGroupManifold::Retraction::kCayley},
+            {"exponential", OrthogonalGroupManifold::Retraction::kExponential}});
+  f.Int("lbfgs_rank", &o.lbfgs_rank, "ceres-lbfgs and the ls fallback: L-BFGS memory",
+        Bounds::AtLeast(1));
+  f.Bool("lbfgs_eigenvalue_scaling", &o.lbfgs_eigenvalue_scaling,
+         "ceres-lbfgs: scale the initial Hessian by the latest curvature pair");
+  f.Choice("lbfgs_chart", &o.lbfgs_chart,
+           "ceres-lbfgs: chart of the manifold (diagonal: preconditioned)",
+           {{"diagonal", LbfgsChart::kDiagonal}, {"orthonormal", LbfgsChart::kOrthonormal}});
+  f.Bool("use_orthogonality_identity", &o.use_orthogonality_identity,
+         "drop the constant <C Q, C> = tr(Q) from evaluations on the manifold");
+  f.Group("wen_yin", &o.wen_yin);
+  f.Group("trust_region", &o.trust_region);
+  f.Group("icp", &o.icp);
+  f.Group("zoomout", &o.zoomout);
+  f.Bool("verbose", &o.verbose, "per-iteration progress via glog");
+  f.Bool("trace", &o.trace, "record the objective and gradient norm per iteration");
+}
 
 struct SolverResult {
   std::string solver;
