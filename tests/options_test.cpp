@@ -134,14 +134,14 @@ TEST(DetectOptions, EveryStageFieldIsReachableByName) {
 
 TEST(DetectOptions, ValuesOutsideTheRangeAreErrorsNamingTheField) {
   DetectOptions o;
-  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
-           {"basis.k", "0"},
-           {"voting.vote_fraction", "1.5"},
-           {"lambda", "-1"},
-           {"solver.determinant", "2"},
-           {"basis.sigma", "0.5"},
-           {"solver.trust_region.acceptance", "0"},
-           {"pairs.max_points", "13"}}) {
+  for (const auto& [name, value] :
+       std::vector<std::pair<std::string, std::string>>{{"basis.k", "0"},
+                                                        {"voting.vote_fraction", "1.5"},
+                                                        {"lambda", "-1"},
+                                                        {"solver.determinant", "2"},
+                                                        {"basis.sigma", "0.5"},
+                                                        {"solver.trust_region.acceptance", "0"},
+                                                        {"pairs.max_points", "13"}}) {
     try {
       SetDetectOption(&o, name, value);
       FAIL() << name << " = " << value;
@@ -180,9 +180,8 @@ TEST(DetectOptions, PaperDiffersFromTheDefaultOnlyWhereThePaperDoes) {
     if (GetDetectOption(paper, info.name) != GetDetectOption(ours, info.name))
       different.insert(info.name);
   const std::set<std::string> expected = {
-      "pairs.selection",          "pairs.pair_wks_threshold", "refine_zoomout",
-      "restrict_to_parts",        "retry_unreliable",         "separate_parts.enabled",
-      "orientation_weight"};
+      "pairs.selection",  "pairs.pair_wks_threshold", "refine_zoomout",    "restrict_to_parts",
+      "retry_unreliable", "separate_parts.enabled",   "orientation_weight"};
   EXPECT_EQ(different, expected);
   EXPECT_EQ(paper.pairs.selection, PairSelection::kUnionOfAmbiguous);
   EXPECT_EQ(paper.basis.k, 100);
@@ -191,9 +190,10 @@ TEST(DetectOptions, PaperDiffersFromTheDefaultOnlyWhereThePaperDoes) {
 
 TEST(DetectOptions, YamlFlowMapsAndQuotedHashes) {
   DetectOptions o;
-  ParseDetectOptions("basis: {k: 60, solver: \"sparselu\"}  # a comment\n"
-                     "voting:\n  asym_factor: 0.05 # another\n",
-                     "f.yaml", true, &o);
+  ParseDetectOptions(
+      "basis: {k: 60, solver: \"sparselu\"}  # a comment\n"
+      "voting:\n  asym_factor: 0.05 # another\n",
+      "f.yaml", true, &o);
   EXPECT_EQ(o.basis.k, 60);
   EXPECT_EQ(o.basis.solver, ShiftInvertSolver::kSparseLU);
   EXPECT_DOUBLE_EQ(o.voting.asym_factor, 0.05);

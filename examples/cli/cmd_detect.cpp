@@ -122,9 +122,8 @@ void SaveFunctionalMap(const std::string& path, const Eigen::MatrixXd& C) {
 }
 
 // For a .ply output: per-vertex "quality" and "pair_distance" (|x_v - x_T(v)|, input
-// units: 0 on the symmetry's fixed set, largest at the extremities) and, when the
-// work numbering is the input's (no clean-up repair), "region": the index of the
-// reliable region pair a vertex lies in (step 1.3), -1 outside all.
+// units: 0 on the symmetry's fixed set, largest at the extremities) and "region": the
+// index of the reliable region pair a vertex lies in (step 1.3), -1 outside all.
 SaveOptions PlyScalars(const std::string& path, const Mesh& mesh, const SymmetryResult& r) {
   SaveOptions o;
   if (FormatFromPath(path) != MeshFormat::kPly) return o;
@@ -135,12 +134,9 @@ SaveOptions PlyScalars(const std::string& path, const Mesh& mesh, const Symmetry
     if (t >= 0 && t < n) pair(v) = (mesh.V.row(v) - mesh.V.row(t)).norm();
   }
   o.vertex_scalars = {{"quality", pair}, {"pair_distance", pair}};
-  if (r.repairs.empty() && r.num_vertices == n) {
-    Eigen::VectorXd region = Eigen::VectorXd::Constant(n, -1.0);
-    for (size_t p = 0; p < r.regions.size(); ++p)
-      for (const Region* side : {&r.regions[p].source, &r.regions[p].target})
-        for (int v : side->vertices)
-          if (v >= 0 && v < n && region(v) < 0) region(v) = static_cast<double>(p);
+  if (static_cast<int>(r.region_of_vertex.size()) == n) {
+    Eigen::VectorXd region(n);
+    for (int v = 0; v < n; ++v) region(v) = r.region_of_vertex[static_cast<size_t>(v)];
     o.vertex_scalars.emplace_back("region", region);
   }
   return o;

@@ -371,4 +371,29 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
   return out;
 }
 
+SymmetricPairs PairsOfInvolution(const std::vector<int>& points, std::vector<int> inv,
+                                 const Eigen::MatrixXd& geodesic, double tolerance,
+                                 const Eigen::MatrixXd& wks_difference,
+                                 const EstablishPairsOptions& options) {
+  SymmetricPairs out;
+  const int n = static_cast<int>(points.size());
+  for (int i = 0; i < n; ++i) {
+    const int j = inv[i];
+    if (j <= i) continue;
+    if (!SimilarPair(wks_difference, i, j, options)) {
+      inv[i] = inv[j] = -1;  // dissimilar: neither paired nor stationary
+      continue;
+    }
+    out.pairs.emplace_back(points[i], points[j]);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (inv[i] != i) continue;
+    bool ok = true;
+    for (int a = 0; a < n && ok; ++a)
+      if (inv[a] > a && std::abs(geodesic(i, a) - geodesic(i, inv[a])) > tolerance) ok = false;
+    if (ok) out.stationary.push_back(points[i]);
+  }
+  return out;
+}
+
 }  // namespace pcofm

@@ -160,9 +160,7 @@ class Binder {
       throw Error(n, "expected one of " + type + ", got '" + v + "'");
     };
     f.to_json = [get] { return json(get()); };
-    f.check = [get, type] {
-      return get() == "?" ? "is not one of " + type : std::string();
-    };
+    f.check = [get, type] { return get() == "?" ? "is not one of " + type : std::string(); };
     fields.push_back(std::move(f));
   }
   template <typename Options>

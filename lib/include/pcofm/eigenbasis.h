@@ -71,8 +71,9 @@ struct EigenbasisOptions {
 template <class Fields>  // pcofm/option_fields.h
 void DeclareFields(Fields& f, EigenbasisOptions& o) {
   f.Int("k", &o.k, "number of Laplace-Beltrami eigenpairs", Bounds::Between(1, 100000));
-  f.Choice("normalization", &o.normalization, "mass: W x = l M x; none: W x = l x (the paper)",
-           {{"mass", LaplacianNormalization::kLumpedMass}, {"none", LaplacianNormalization::kNone}});
+  f.Choice(
+      "normalization", &o.normalization, "mass: W x = l M x; none: W x = l x (the paper)",
+      {{"mass", LaplacianNormalization::kLumpedMass}, {"none", LaplacianNormalization::kNone}});
   f.Choice("solver", &o.solver, "factorisation of the shift-invert operator",
            {{"cholmod", ShiftInvertSolver::kCholmod},
             {"ldlt", ShiftInvertSolver::kSimplicialLDLT},

@@ -96,8 +96,7 @@ void DeclareFields(Fields& f, EstablishPairsOptions& o) {
   f.Double("max_mean_distortion", &o.max_mean_distortion,
            "largest: bound on the involution's D_iso", Bounds::Positive());
   f.Double("union_distortion_factor", &o.union_distortion_factor,
-           "largest: other pairs join while D_iso <= factor x bound (0: off)",
-           Bounds::AtLeast(0));
+           "largest: other pairs join while D_iso <= factor x bound (0: off)", Bounds::AtLeast(0));
   f.Double("pair_wks_max", &o.pair_wks_max,
            "P1 pairs between the threshold and this must be mutual best WKS matches",
            Bounds::AtLeast(0));
@@ -149,6 +148,17 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
 PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd& geodesic,
                             const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
                             const Eigen::MatrixXd& wks);
+
+// The pairs and stationary points of one involution of the invariant set (inv[i]: the
+// index of the image of points[i]), as vertex ids in SymmetricPairs::pairs and
+// ::stationary (the other fields are left empty). A pair enters if SimilarPair accepts
+// it; a dissimilar pair is dropped and its points are not stationary either. A fixed
+// point is stationary if it is equidistant (within tolerance, in the units of the n x n
+// `geodesic`) from the two points of every accepted pair.
+SymmetricPairs PairsOfInvolution(const std::vector<int>& points, std::vector<int> inv,
+                                 const Eigen::MatrixXd& geodesic, double tolerance,
+                                 const Eigen::MatrixXd& wks_difference,
+                                 const EstablishPairsOptions& options = {});
 
 // The pair test above, on the n x n WKS differences of the invariant set.
 bool SimilarPair(const Eigen::MatrixXd& wks_difference, int i, int j,

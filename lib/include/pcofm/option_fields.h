@@ -7,8 +7,8 @@
 //     f.Int("k", &o.k, "number of Laplace-Beltrami eigenpairs", Bounds::Between(1, 100000));
 //     f.Double("tolerance", &o.tolerance, "relative residual", Bounds::Positive());
 //     f.Bool("normalize", &o.normalize, "divide by the maximum");
-//     f.Choice("solver", &o.solver, "factorisation", {{"cholmod", ShiftInvertSolver::kCholmod}, ...});
-//     f.Group("icp", &o.icp);   // IcpOptions' own fields, named "icp.<field>"
+//     f.Choice("solver", &o.solver, "factorisation", {{"cholmod", ShiftInvertSolver::kCholmod},
+//     ...}); f.Group("icp", &o.icp);   // IcpOptions' own fields, named "icp.<field>"
 //   }
 //
 // listing each member once, in a stable order. The default of a field is its value in a

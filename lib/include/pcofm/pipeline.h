@@ -6,20 +6,21 @@
 // the intermediate point sets, the thresholds chosen, per-stage seconds and a
 // confidence figure.
 //
-// The stages (each a public function in its own header):
+// The stages (each a public function in its own header; SymmetryDetector in
+// detector.h is the object with one method per stage that DetectSymmetry calls):
 //   prepare       CleanMesh (largest component), scale to unit area
 //   basis         ComputeEigenbasis, k = 100                         (eigenbasis.h)
 //   descriptors   HKS, WKS; AGD from 150 sources; SDF                (descriptors.h, agd.h, sdf.h)
 //   1.1 ExtractInvariantSet                                           (invariant_set.h)
 //   1.2 EstablishPairs -> P1, stationary points                      (establish_pairs.h)
-//   1.3 BuildConstraints: disks by the SDF rule, strips, HKS/WKS     (constraints.h)
+//   1.3 BuildConstraints: disks by the SDF rule, strips, HKS/WKS     (constraints.h, detector.h)
 //   1.4 OptimizeMap -> C1                                             (solvers.h)
 //   1.5 SelectElectors -> P_V                                         (electors.h)
 //   2.1 ElectorsVoting -> P2                                          (electors.h)
-//   2.2 BuildConstraints(P2); 2.3 OptimizeMap -> C2
+//   2.2 fixed disks around P2 (detector.h); 2.3 OptimizeMap -> C2
 //   refine        optional ZoomOut of C2                              (solvers.h)
 //   3.1 ConvertMap: C2 -> T, parts searched in their partner part     (convert_map.h)
-//   verify        involution rate and geodesic distortion of T -> confidence
+//   verify        involution rate, distortion, orientation of T -> confidence (map_verification.h)
 //   separate parts  the pieces CleanMesh dropped (eyes, teeth, isolated
 //                 vertices) mapped by the local mirror of T in space   (separate_parts.h)
 //
@@ -174,8 +175,7 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Group("solver", &o.solver);  // Eq. 6
   f.Int("num_hypotheses", &o.num_hypotheses, "invariant-set involutions tried (1: the paper)",
         Bounds::AtLeast(1));
-  f.Int("hypothesis_k", &o.hypothesis_k, "basis size used to score hypotheses",
-        Bounds::AtLeast(2));
+  f.Int("hypothesis_k", &o.hypothesis_k, "basis size used to score hypotheses", Bounds::AtLeast(2));
   f.Bool("use_fallback", &o.use_fallback, "sign-pattern start when no pair is found");
   f.Int("min_pairs", &o.min_pairs, "fewer symmetric pairs: fallback", Bounds::AtLeast(0));
   f.Bool("refine_zoomout", &o.refine_zoomout, "ZoomOut refinement of C2");
@@ -218,7 +218,12 @@ struct SymmetryResult {
   SymmetricPairs pairs;                // P1 (input numbering)
   std::vector<ElectorGroup> electors;  // P_V (input numbering)
   std::vector<VotedPair> voted_pairs;  // P2 (input numbering)
-  std::vector<RegionPair> regions;     // reliable parts (cleaned-mesh numbering)
+  // The reliable parts of step 1.3, in the prepared shape's numbering: they are
+  // functions on its basis (BuildSymmetryProblem takes them). region_of_vertex labels
+  // the input's vertices with them: the index of the region pair a vertex lies in, -1
+  // outside all (#V, input numbering).
+  std::vector<RegionPair> regions;
+  std::vector<int> region_of_vertex;
   double eps_sdf = 0;
   double max_geodesic_distance = 0;  // input units
   std::string path;                  // "pairs" or "fallback"
@@ -300,5 +305,19 @@ FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& shape,
 
 // PrepareShape + DetectSymmetry.
 SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& options = {});
+
+// Algorithm 1 from step 1.3 with the caller's P1: P1.pairs and P1.stationary, vertex
+// ids in the prepared shape's numbering (any vertices, not only the invariant set's),
+// are the only hypothesis; no retry. With fewer than min_pairs pairs the fallback runs.
+// SymmetryDetector (detector.h) runs the same stages one by one.
+SymmetryResult DetectSymmetry(const PreparedShape& shape, const SymmetricPairs& P1,
+                              const DetectOptions& options = {});
+
+// Maps every vertex id of a result computed on `shape` (prepared numbering) to the
+// input numbering: vertex_map (dropped vertices map to themselves, or by the local
+// mirror with separate_parts.enabled), invariant_set, pairs, electors, voted_pairs,
+// and fills region_of_vertex. Returns true if MapSeparateParts ran.
+bool ToInputNumbering(const PreparedShape& shape, const DetectOptions& options,
+                      SymmetryResult* result);
 
 }  // namespace pcofm

@@ -45,8 +45,7 @@ void DeclareFields(Fields& f, SdfOptions& o) {
   f.Double("cone_angle", &o.cone_angle, "SDF cone angle (radians)",
            Bounds::Above(0, 3.14159265358979323846));
   f.Bool("postprocess", &o.postprocess, "every-face mode: CGAL's bilateral smoothing");
-  f.Int("max_samples", &o.max_samples, "faces that cast rays (0: every face)",
-        Bounds::AtLeast(0));
+  f.Int("max_samples", &o.max_samples, "faces that cast rays (0: every face)", Bounds::AtLeast(0));
   f.Int("smoothing_iterations", &o.smoothing_iterations,
         "sampled mode: rounds of neighbour averaging", Bounds::AtLeast(0));
 }
