@@ -25,6 +25,7 @@
 #include "pcofm/laplacian.h"
 #include "pcofm/mesh_io.h"
 #include "pcofm/options.h"
+#include "pcofm/parallel.h"
 #include "pcofm/pipeline.h"
 
 namespace pcofm::cli {
@@ -520,68 +521,62 @@ int RunBench(const std::vector<std::string>& args) {
 
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  std::atomic<size_t> next{0};
   std::mutex mu;
   size_t done = 0;
   double work_seconds = 0;
   std::vector<json> results(shapes.size());
   std::vector<std::string> failures;
-  auto worker = [&] {
-    for (size_t i; (i = next++) < shapes.size();) {
-      const auto& s = shapes[i];
-      const fs::path file = outdir / "shapes" / (s.name + ".json");
-      json j;
-      bool cached = false;
-      if (resume && fs::exists(file)) {
-        try {
-          j = json::parse(ReadFileToString(file.string()));
-          cached = true;
-        } catch (const std::exception&) {
-        }
-      }
-      if (!cached) {
-        try {
-          j = RunShape(s, methods, base, numbering);
-        } catch (const std::exception& e) {
-          std::lock_guard<std::mutex> lock(mu);
-          failures.push_back(s.name + ": " + e.what());
-          j["name"] = s.name;
-          j["class"] = s.shape_class;
-          j["vertices"] = 0;
-          j["prepare_seconds"] = 0.0;
-          j["error"] = e.what();
-          json m = json::object();
-          for (const auto& name : method_names)
-            m[name] = {{"rate", 0.0},
-                       {"mean_error", 1e3},
-                       {"max_error", 1e3},
-                       {"failed", true},
-                       {"errors", json::array()}};
-          j["methods"] = m;
-        }
-        WriteFileAtomically(file.string(), [&](std::ostream& os) { os << j.dump(1); });
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      results[i] = j;
-      ++done;
-      work_seconds += j.value("total_seconds", 0.0);
-      if (!quiet) {
-        const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-        const double eta = el / done * (shapes.size() - done);
-        std::fprintf(stderr, "[%3zu/%zu] %-12s", done, shapes.size(), s.name.c_str());
-        for (const auto& name : method_names)
-          if (j["methods"].contains(name))
-            std::fprintf(stderr, " %s %.3f", name.c_str(),
-                         j["methods"][name]["rate"].get<double>());
-        std::fprintf(stderr, "  (%.1f s)  elapsed %s  eta %s\n", j.value("total_seconds", 0.0),
-                     FormatTime(el).c_str(), FormatTime(eta).c_str());
+  auto worker = [&](int item) {
+    const size_t i = static_cast<size_t>(item);
+    const auto& s = shapes[i];
+    const fs::path file = outdir / "shapes" / (s.name + ".json");
+    json j;
+    bool cached = false;
+    if (resume && fs::exists(file)) {
+      try {
+        j = json::parse(ReadFileToString(file.string()));
+        cached = true;
+      } catch (const std::exception&) {
       }
     }
+    if (!cached) {
+      try {
+        j = RunShape(s, methods, base, numbering);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mu);
+        failures.push_back(s.name + ": " + e.what());
+        j["name"] = s.name;
+        j["class"] = s.shape_class;
+        j["vertices"] = 0;
+        j["prepare_seconds"] = 0.0;
+        j["error"] = e.what();
+        json m = json::object();
+        for (const auto& name : method_names)
+          m[name] = {{"rate", 0.0},
+                     {"mean_error", 1e3},
+                     {"max_error", 1e3},
+                     {"failed", true},
+                     {"errors", json::array()}};
+        j["methods"] = m;
+      }
+      WriteFileAtomically(file.string(), [&](std::ostream& os) { os << j.dump(1); });
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    results[i] = j;
+    ++done;
+    work_seconds += j.value("total_seconds", 0.0);
+    if (!quiet) {
+      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double eta = el / done * (shapes.size() - done);
+      std::fprintf(stderr, "[%3zu/%zu] %-12s", done, shapes.size(), s.name.c_str());
+      for (const auto& name : method_names)
+        if (j["methods"].contains(name))
+          std::fprintf(stderr, " %s %.3f", name.c_str(), j["methods"][name]["rate"].get<double>());
+      std::fprintf(stderr, "  (%.1f s)  elapsed %s  eta %s\n", j.value("total_seconds", 0.0),
+                   FormatTime(el).c_str(), FormatTime(eta).c_str());
+    }
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < jobs; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  ParallelFor(static_cast<int>(shapes.size()), worker, jobs);
 
   // The summary covers every shape result in the directory (earlier shards too).
   std::vector<json> everything = ReadShapeResults(outdir);

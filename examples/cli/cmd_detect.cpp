@@ -26,6 +26,7 @@
 #include "pcofm/mesh_io.h"
 #include "pcofm/npy.h"
 #include "pcofm/options.h"
+#include "pcofm/parallel.h"
 #include "pcofm/pipeline.h"
 #include "pcofm/problem_io.h"
 #include "pcofm/report.h"
@@ -367,54 +368,49 @@ int RunBatch(const std::vector<std::string>& inputs, const LoadOptions& load,
   CheckOutputPath(summary);
 
   std::vector<BatchRow> rows(inputs.size());
-  std::atomic<size_t> next{0};
   std::mutex print;
   size_t finished = 0;
-  auto work = [&] {
-    for (size_t i; (i = next++) < inputs.size();) {
-      BatchRow& row = rows[i];
-      row.mesh = inputs[i];
-      const std::string base = (fs::path(out_dir) / Stem(inputs[i])).string();
-      Outputs out;
-      out.map = base + ".map";
-      out.report = base + ".json";
-      if (ply) out.ply = base + ".ply";
-      const auto t0 = std::chrono::steady_clock::now();
-      std::error_code own;  // per thread: the shared ec is not
-      if (!force && ReadFinished(out.map, out.report, &row) &&
-          (!ply || fs::is_regular_file(out.ply, own))) {
-        row.status = "skipped";
-      } else {
-        try {
-          const OneResult r = DetectOne(inputs[i], load, options, out, false, quiet);
-          row.exit = r.exit;
-          row.confidence = r.confidence;
-          row.status = r.exit == kExitOk ? "ok" : "no_symmetry";
-        } catch (const Error& e) {
-          row.error = e.what();
-        } catch (const std::bad_alloc&) {
-          row.error = inputs[i] + ": out of memory";
-        } catch (const std::exception& e) {
-          row.error = inputs[i] + ": " + e.what();
-        }
+  auto work = [&](int item) {
+    const size_t i = static_cast<size_t>(item);
+    BatchRow& row = rows[i];
+    row.mesh = inputs[i];
+    const std::string base = (fs::path(out_dir) / Stem(inputs[i])).string();
+    Outputs out;
+    out.map = base + ".map";
+    out.report = base + ".json";
+    if (ply) out.ply = base + ".ply";
+    const auto t0 = std::chrono::steady_clock::now();
+    std::error_code own;  // per thread: the shared ec is not
+    if (!force && ReadFinished(out.map, out.report, &row) &&
+        (!ply || fs::is_regular_file(out.ply, own))) {
+      row.status = "skipped";
+    } else {
+      try {
+        const OneResult r = DetectOne(inputs[i], load, options, out, false, quiet);
+        row.exit = r.exit;
+        row.confidence = r.confidence;
+        row.status = r.exit == kExitOk ? "ok" : "no_symmetry";
+      } catch (const Error& e) {
+        row.error = e.what();
+      } catch (const std::bad_alloc&) {
+        row.error = inputs[i] + ": out of memory";
+      } catch (const std::exception& e) {
+        row.error = inputs[i] + ": " + e.what();
       }
-      row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::lock_guard<std::mutex> lock(print);
-      ++finished;
-      if (!row.error.empty()) {
-        std::fprintf(stderr, "pcofm: %s\n", row.error.c_str());
-      } else if (!quiet) {
-        std::fprintf(stderr, "pcofm: [%zu/%zu] %s: %s, confidence %.2f, %.2f s\n", finished,
-                     inputs.size(), inputs[i].c_str(), row.status.c_str(), row.confidence,
-                     row.seconds);
-      }
+    }
+    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(print);
+    ++finished;
+    if (!row.error.empty()) {
+      std::fprintf(stderr, "pcofm: %s\n", row.error.c_str());
+    } else if (!quiet) {
+      std::fprintf(stderr, "pcofm: [%zu/%zu] %s: %s, confidence %.2f, %.2f s\n", finished,
+                   inputs.size(), inputs[i].c_str(), row.status.c_str(), row.confidence,
+                   row.seconds);
     }
   };
   const int n_threads = std::max(1, std::min<int>(jobs, static_cast<int>(inputs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  ParallelFor(static_cast<int>(inputs.size()), work, n_threads);
 
   int status = kExitOk, failed = 0, unreliable = 0;
   for (const BatchRow& r : rows) {

@@ -7,6 +7,7 @@
 #include "edge_graph.h"
 #include "mesh_checks.h"
 #include "pcofm/error.h"
+#include "pcofm/parallel.h"
 
 namespace pcofm {
 
@@ -32,7 +33,7 @@ AgdResult AverageGeodesicDistance(const Eigen::MatrixXd& V, const Eigen::MatrixX
   const int m = static_cast<int>(r.sources.size());
   r.source_distances.resize(n, m);
   if (options.method == GeodesicMethod::kDijkstra) {
-    internal::ParallelFor(m, [&](int j) {
+    ParallelFor(m, [&](int j) {
       Eigen::VectorXd d(n);
       internal::Dijkstra(g, {r.sources[j]}, d.data());
       r.source_distances.col(j) = d.cast<float>();

@@ -5,6 +5,7 @@
 
 #include "mesh_checks.h"
 #include "pcofm/error.h"
+#include "pcofm/parallel.h"
 
 namespace pcofm {
 
@@ -29,7 +30,7 @@ Eigen::MatrixXd SquaredBasisTimes(const Eigenbasis& basis, const Eigen::MatrixXd
   Eigen::MatrixXd out(n, G.cols());
   constexpr Eigen::Index kChunk = 4096;
   const int chunks = static_cast<int>((n + kChunk - 1) / kChunk);
-  internal::ParallelFor(chunks, [&](int c) {
+  ParallelFor(chunks, [&](int c) {
     const Eigen::Index begin = c * kChunk, rows = std::min(kChunk, n - begin);
     out.middleRows(begin, rows).noalias() =
         basis.eigenvectors.middleRows(begin, rows).array().square().matrix() * G;

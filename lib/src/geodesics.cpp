@@ -17,6 +17,7 @@
 #include "edge_graph.h"
 #include "mesh_checks.h"
 #include "pcofm/error.h"
+#include "pcofm/parallel.h"
 #include "sparse_cholesky.h"
 #include "triangulation.h"
 
@@ -281,7 +282,7 @@ Eigen::MatrixXd HeatGeodesics::DistanceMatrix(const std::vector<int>& sources) c
     return D;
   }
   const int batches = (m + kBatch - 1) / kBatch;
-  internal::ParallelFor(batches, [&](int b) {
+  ParallelFor(batches, [&](int b) {
     const int begin = b * kBatch, count = std::min(kBatch, m - begin);
     Eigen::MatrixXd delta = Eigen::MatrixXd::Zero(impl_->n, count);
     std::vector<std::vector<int>> sets(count);
@@ -352,7 +353,7 @@ Eigen::MatrixXd ExactGeodesicDistances(const Eigen::MatrixXd& V, const Eigen::Ma
   }
   const int np = static_cast<int>(pinches.size());
   Eigen::MatrixXd E(n, np);  // direct distance from each pinch
-  internal::ParallelFor(np, [&](int p) { direct(pinches[p], E.col(p).data()); });
+  ParallelFor(np, [&](int p) { direct(pinches[p], E.col(p).data()); });
   Eigen::MatrixXd closure(np, np);
   for (int p = 0; p < np; ++p)
     for (int q = 0; q < np; ++q) closure(p, q) = E(pinches[q], p);
@@ -362,7 +363,7 @@ Eigen::MatrixXd ExactGeodesicDistances(const Eigen::MatrixXd& V, const Eigen::Ma
         closure(p, q) = std::min(closure(p, q), closure(p, r) + closure(r, q));
 
   Eigen::MatrixXd D(n, m);
-  internal::ParallelFor(m, [&](int j) {
+  ParallelFor(m, [&](int j) {
     direct(sources[j], D.col(j).data());
     if (np == 0) return;
     Eigen::VectorXd via(np);  // shortest distance from the source to each pinch
@@ -399,8 +400,8 @@ std::vector<int> FarthestPointSampling(const Eigen::MatrixXd& V, const Eigen::Ma
     samples = internal::FarthestPointSamples(g, count, options.first);
     if (distances) {
       distances->resize(n, count);
-      internal::ParallelFor(
-          count, [&](int j) { internal::Dijkstra(g, {samples[j]}, distances->col(j).data()); });
+      ParallelFor(count,
+                  [&](int j) { internal::Dijkstra(g, {samples[j]}, distances->col(j).data()); });
     }
     return samples;
   }

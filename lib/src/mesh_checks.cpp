@@ -37,43 +37,4 @@ void CheckAllocation(long long rows, long long cols, int bytes, const std::strin
   }
 }
 
-int NumThreads() {
-  if (const char* env = std::getenv("PCOFM_THREADS")) {
-    const int n = std::atoi(env);
-    if (n >= 1) return std::min(n, 64);
-  }
-  const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  return std::clamp(hw, 1, 2);
-}
-
-void ParallelFor(int count, const std::function<void(int)>& body) {
-  const int threads = std::min(NumThreads(), count);
-  if (threads <= 1) {
-    for (int i = 0; i < count; ++i) body(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= count) return;
-      try {
-        body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next.store(count);
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
 }  // namespace pcofm::internal

@@ -22,14 +22,4 @@ void CheckVertexIndices(const std::vector<int>& indices, int num_vertices, const
 // entry would exceed 8 GiB: requests that large are mistakes, not work.
 void CheckAllocation(long long rows, long long cols, int bytes, const std::string& subject);
 
-// Number of worker threads the geometry stages use: min(2, hardware threads),
-// overridden by the environment variable PCOFM_THREADS (>= 1). Results never
-// depend on it: work is split into fixed chunks whatever the thread count.
-int NumThreads();
-
-// Runs body(i) for i in [0, count) on up to NumThreads() threads; chunks of
-// consecutive i are taken dynamically, so body must not depend on which thread
-// runs it. The first exception thrown by a body is rethrown.
-void ParallelFor(int count, const std::function<void(int)>& body);
-
 }  // namespace pcofm::internal

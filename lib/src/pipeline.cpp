@@ -8,7 +8,6 @@
 #include <exception>
 #include <limits>
 #include <numeric>
-#include <thread>
 #include <tuple>
 #include <unordered_map>
 
@@ -21,6 +20,7 @@
 #include "pcofm/map_verification.h"
 #include "pcofm/options.h"
 #include "pcofm/orientation.h"
+#include "pcofm/parallel.h"
 #include "pcofm/pointwise_map.h"
 
 namespace pcofm {
@@ -60,6 +60,7 @@ PreparedShape& PreparedShape::operator=(PreparedShape&&) noexcept = default;
 
 PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
   CheckDetectOptions(o);
+  const ScopedThreads threads(o.num_threads);
   PreparedShape ctx;
   StageClock clock(&ctx.timings, &o.progress);
 
@@ -84,45 +85,39 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
                             std::to_string(o.basis.k + 2));
   clock.End("prepare");
 
-  // --- basis + HKS/WKS on this thread; AGD, the heat solver and SDF beside it.
-  double t_agd = 0, t_sdf = 0, t_heat = 0;
-  std::exception_ptr side_error;
-  auto side = [&] {
-    try {
-      auto t = Clock::now();
-      ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd);
-      t_agd = Seconds(t);
-      t = Clock::now();
-      ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
-      t_heat = Seconds(t);
-      t = Clock::now();
-      ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf);
-      t_sdf = Seconds(t);
-    } catch (...) {
-      side_error = std::current_exception();
-    }
-  };
-  std::thread worker;
-  if (o.num_threads > 1) worker = std::thread(side);
-  std::exception_ptr main_error;
-  double t_basis = 0, t_desc = 0;
-  try {
-    auto t = Clock::now();
-    ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
-    t_basis = Seconds(t);
-    t = Clock::now();
-    ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
-    ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
-    t_desc = Seconds(t);
-  } catch (...) {
-    main_error = std::current_exception();
-  }
-  if (worker.joinable())
-    worker.join();
-  else
-    side();
-  if (main_error) std::rethrow_exception(main_error);
-  if (side_error) std::rethrow_exception(side_error);
+  // --- basis + HKS/WKS as one task; AGD, the heat solver and SDF beside it. Each
+  // task keeps its own error, so the basis's is reported first whatever the timing.
+  double t_agd = 0, t_sdf = 0, t_heat = 0, t_basis = 0, t_desc = 0;
+  std::exception_ptr errors[2];
+  ParallelFor(
+      2,
+      [&](int task) {
+        try {
+          auto t = Clock::now();
+          if (task == 0) {
+            ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
+            t_basis = Seconds(t);
+            t = Clock::now();
+            ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
+            ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
+            t_desc = Seconds(t);
+            return;
+          }
+          ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd);
+          t_agd = Seconds(t);
+          t = Clock::now();
+          ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
+          t_heat = Seconds(t);
+          t = Clock::now();
+          ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf);
+          t_sdf = Seconds(t);
+        } catch (...) {
+          errors[task] = std::current_exception();
+        }
+      },
+      o.num_threads > 1 ? 2 : 1);
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   clock.Add("basis", t_basis);
   clock.Add("hks_wks", t_desc);
   clock.Add("agd", t_agd);
@@ -333,6 +328,7 @@ bool ToInputNumbering(const PreparedShape& ctx, const DetectOptions& o, Symmetry
 
 SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
   const auto t_total = Clock::now();
+  const ScopedThreads threads(o.num_threads);
   const SymmetryDetector d(ctx, o);
   SymmetryResult first = DetectOnce(d);
   if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
@@ -363,6 +359,7 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
 
 SymmetryResult DetectSymmetry(const PreparedShape& ctx, const SymmetricPairs& P1,
                               const DetectOptions& o) {
+  const ScopedThreads threads(o.num_threads);
   const SymmetryDetector d(ctx, o);
   SymmetricPairs given;
   given.pairs = P1.pairs;

@@ -12,6 +12,7 @@
 #include <nanoflann.hpp>
 
 #include "pcofm/error.h"
+#include "pcofm/parallel.h"
 
 namespace pcofm {
 namespace {
@@ -56,28 +57,10 @@ inline double SquaredDistance(const double* a, const double* b, int d, double bo
 }
 
 int NumThreads(const PointwiseMapOptions& options, Eigen::Index work) {
-  int n = options.num_threads > 0 ? options.num_threads
-                                  : static_cast<int>(std::thread::hardware_concurrency());
+  int n = options.num_threads > 0 ? options.num_threads : DefaultThreads();
   n = std::max(1, n);
   // Not worth a thread for fewer than ~2000 queries.
   return static_cast<int>(std::min<Eigen::Index>(n, std::max<Eigen::Index>(1, work / 2000)));
-}
-
-// Runs body(begin, end) over [0, count) in `threads` contiguous chunks.
-template <typename Body>
-void ParallelFor(Eigen::Index count, int threads, Body body) {
-  if (threads <= 1 || count < 2) {
-    body(Eigen::Index(0), count);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const Eigen::Index chunk = (count + threads - 1) / threads;
-  for (int t = 0; t < threads; ++t) {
-    const Eigen::Index begin = t * chunk, end = std::min(count, begin + chunk);
-    if (begin >= end) break;
-    pool.emplace_back([=] { body(begin, end); });
-  }
-  for (auto& th : pool) th.join();
 }
 
 class NearestSearch {
@@ -122,12 +105,14 @@ class NearestSearch {
     dist->resize(m);
     const int threads = NumThreads(options_, m);
     if (options_.method == NearestNeighborMethod::kBruteForce) {
-      ParallelFor(m, threads,
-                  [&](Eigen::Index b, Eigen::Index e) { BruteForce(queries, b, e, index, dist); });
+      ParallelRanges(m, threads, [&](long long b, long long e) {
+        BruteForce(queries, static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(e), index,
+                   dist);
+      });
       return;
     }
     const bool rotate = rotation_.size() > 0;
-    ParallelFor(m, threads, [&](Eigen::Index b, Eigen::Index e) {
+    ParallelRanges(m, threads, [&](long long b, long long e) {
       std::vector<uint32_t> idx;
       std::vector<double> d2;
       std::vector<std::pair<uint32_t, double>> matches;

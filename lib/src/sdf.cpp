@@ -13,6 +13,7 @@
 #include "edge_graph.h"
 #include "mesh_checks.h"
 #include "pcofm/error.h"
+#include "pcofm/parallel.h"
 
 namespace pcofm {
 
@@ -31,7 +32,7 @@ void CastRays(const Calculator& calc, const std::vector<Mesh::Face_index>& faces
               const SdfOptions& options, FaceValues values) {
   const int nf = static_cast<int>(faces.size());
   constexpr int kChunk = 512;
-  internal::ParallelFor((nf + kChunk - 1) / kChunk, [&](int c) {
+  ParallelFor((nf + kChunk - 1) / kChunk, [&](int c) {
     const auto begin = faces.begin() + static_cast<std::ptrdiff_t>(c) * kChunk;
     const auto end = faces.begin() + std::min<std::ptrdiff_t>(nf, (c + 1LL) * kChunk);
     calc.calculate_sdf_values(begin, end, options.cone_angle,

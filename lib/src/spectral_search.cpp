@@ -1,4 +1,5 @@
 #include "spectral_search.h"
+#include "pcofm/parallel.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -100,17 +101,9 @@ std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries,
   };
   const int threads =
       std::max(1, std::min<int>(options_.num_threads, static_cast<int>(m / 4000) + 1));
-  if (threads <= 1) {
-    work(0, m);
-  } else {
-    std::vector<std::thread> pool;
-    const Eigen::Index chunk = (m + threads - 1) / threads;
-    for (int t = 0; t < threads; ++t) {
-      const Eigen::Index b = t * chunk, e = std::min(m, b + chunk);
-      if (b < e) pool.emplace_back(work, b, e);
-    }
-    for (auto& th : pool) th.join();
-  }
+  ParallelRanges(m, threads, [&](long long b, long long e) {
+    work(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(e));
+  });
   return out;
 }
 

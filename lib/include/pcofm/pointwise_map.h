@@ -59,7 +59,7 @@ struct PointwiseMapOptions {
   int kdtree_dims = 24;        // kKdTreeReranked: rotated coordinates in the tree (<= k)
   int rerank_candidates = 16;  // kKdTreeReranked: neighbours re-ranked by full distance
   int leaf_size = 16;          // kd-tree leaf size
-  int num_threads = 0;         // query threads; 0 = std::thread::hardware_concurrency()
+  int num_threads = 0;         // query threads; 0 = DefaultThreads() (parallel.h)
 };
 
 // num_threads is not declared: the detector sets it from DetectOptions::num_threads.
