@@ -490,7 +490,9 @@ TEST(CleanMesh, RepairsRandomDamage) {
 // The TOSCA gorilla: 1,328 isolated vertices and 38 components (README of the data).
 TEST(CleanMesh, ToscaGorilla) {
   const char* env = std::getenv("PCOFM_DATA_DIR");
-  const std::string path = std::string(env ? env : "/work/shared/data") + "/tosca/gorilla1.off.xz";
+  // The data sits beside the project, ../shared/data (tests/data is two levels below it).
+  const std::string root = env ? env : std::string(PCOFM_TEST_DATA_DIR) + "/../../../shared/data";
+  const std::string path = root + "/tosca/gorilla1.off.xz";
   if (!std::ifstream(path).good()) GTEST_SKIP() << "no benchmark data at " << path;
   const Mesh m = LoadMesh(path);
   const MeshInfo info = InspectMesh(m);

@@ -1,5 +1,6 @@
-// Internal: the edge graph of a triangle mesh, for cheap local geodesic queries
-// (bounded Dijkstra). Edge lengths are Euclidean; path lengths along edges
+// Internal: BallSearch, the vertices within a path distance of a few sources (a
+// Dijkstra on the edge graph, edge_graph.h, stopped at the radius), for cheap local
+// geodesic queries. Edge lengths are Euclidean; path lengths along edges
 // overestimate geodesic distances by a few percent, which is fine for growing
 // balls and disks whose radius is a fraction of the shape's diameter.
 #pragma once

@@ -14,7 +14,8 @@
 // distance decreases. Exact kd-trees degrade to brute force in k = 100
 // dimensions (seconds per 10^4 vertices); this is ~100x faster and agrees with
 // brute force on all but a small fraction of vertices, where it returns a
-// neighbour of the exact answer (tests/convert_map_test.cpp measures both).
+// neighbour of the exact answer (measured when it was written; no test compares it
+// with brute force: tests/pipeline_test.cpp checks the maps it returns).
 //
 // SampledZoomOut (Melzi et al. 2019, on a vertex sample): from C0 (k0 x k0),
 // repeat  T = NN(Phi_k C_k^T) on the samples;  C_{k+step} = argmin ||Phi_S C^T -
