@@ -8,7 +8,8 @@ set(PCOFM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/pcofm" CACHE STRING
     "Where pcofmConfig.cmake is installed, relative to the prefix")
 
 set_target_properties(pcofm_manifolds PROPERTIES EXPORT_NAME manifolds)
-install(TARGETS pcofm pcofm_manifolds EXPORT pcofmTargets
+set_target_properties(pcofm_tools PROPERTIES EXPORT_NAME tools)
+install(TARGETS pcofm pcofm_tools pcofm_manifolds EXPORT pcofmTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

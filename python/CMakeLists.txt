@@ -22,7 +22,7 @@ pybind11_add_module(pcofm_python NO_EXTRAS ${PCOFM_PYTHON_SOURCES})
 set_target_properties(pcofm_python PROPERTIES
   OUTPUT_NAME _pcofm
   LIBRARY_OUTPUT_DIRECTORY ${PCOFM_PYTHON_DIR}/pcofm)
-target_link_libraries(pcofm_python PRIVATE pcofm pcofm_warnings)
+target_link_libraries(pcofm_python PRIVATE pcofm pcofm_tools pcofm_warnings)
 
 # The pure-Python part, copied next to the extension at build time.
 file(GLOB PCOFM_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pcofm/*.py)

@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB PCOFM_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(pcofm_test_support STATIC ${PCOFM_TEST_SUPPORT})
 target_include_directories(pcofm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pcofm_test_support PUBLIC pcofm GTest::gtest pcofm_warnings)
+target_link_libraries(pcofm_test_support PUBLIC pcofm pcofm_tools GTest::gtest pcofm_warnings)
 
 # One executable per *_test.cpp; each test case is a ctest test.
 file(GLOB PCOFM_TESTS CONFIGURE_DEPENDS

@@ -1,4 +1,4 @@
-#include "pcofm/agd.h"
+#include "pcofm/geometry/agd.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "pcofm/atomic_file.h"
+#include "pcofm/mesh/atomic_file.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "pcofm/error.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/pipeline.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/symmetry/pipeline.h"
 #include "support/mesh_fixtures.h"
 #include "support/test_shapes.h"
 #include "support/testing.h"

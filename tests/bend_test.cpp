@@ -1,4 +1,4 @@
-#include "pcofm/bend.h"
+#include "pcofm/tools/bend.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pcofm/error.h"
-#include "pcofm/shapes.h"
+#include "pcofm/tools/shapes.h"
 
 namespace pcofm {
 namespace {

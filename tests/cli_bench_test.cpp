@@ -1,5 +1,5 @@
 // `pcofm bench` on a two-pose benchmark the test writes itself: a mirror-built
-// animal (pcofm/shapes.h, exact symmetry known) whose file also holds pieces that
+// animal (pcofm/tools/shapes.h, exact symmetry known) whose file also holds pieces that
 // are not part of the body. Its ground truth is in the numbering of the body alone,
 // the way Kim et al.'s gorilla points are; the bench must notice and say so.
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pcofm/bend.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/shapes.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 #include "support/testing.h"
 
 namespace pcofm {

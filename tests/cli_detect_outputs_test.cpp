@@ -12,10 +12,10 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "pcofm/laplacian.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/npy.h"
-#include "pcofm/shapes.h"
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/mesh/npy.h"
+#include "pcofm/tools/shapes.h"
 #include "support/mesh_fixtures.h"
 #include "support/testing.h"
 

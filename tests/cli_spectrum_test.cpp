@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "pcofm/mesh_io.h"
-#include "pcofm/shapes.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/tools/shapes.h"
 #include "support/testing.h"
 
 namespace pcofm {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "pcofm/bend.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/shapes.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/solvers.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 #include "support/testing.h"
 
 namespace pcofm {
@@ -232,8 +232,8 @@ TEST_F(CompareSolversCli, SavedProblemsReproduceTheDetectSolves) {
 TEST_F(CompareSolversCli, DetectWarnsWhenASolveStopsAtItsLimit) {
   const std::string report = dir_->File("limited.json");
   std::string out, err;
-  const std::string cmd = kCli + " detect --k 24 --set solver.max_iterations=1 --report " +
-                          report + " " + dir_->File("animal.off");
+  const std::string cmd = kCli + " detect --k 24 --set solver.max_iterations=1 --report " + report +
+                          " " + dir_->File("animal.off");
   const int status = RunCommand(cmd, &out, &err);
   ASSERT_TRUE(status == 0 || status == 3) << err;
   EXPECT_NE(err.find("warning: the c1 solve (riemannian-trust-region) did not converge: "

@@ -1,4 +1,4 @@
-#include "pcofm/constraints.h"
+#include "pcofm/symmetry/constraints.h"
 
 #include <gtest/gtest.h>
 

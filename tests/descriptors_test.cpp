@@ -1,4 +1,4 @@
-#include "pcofm/descriptors.h"
+#include "pcofm/geometry/descriptors.h"
 
 #include <gtest/gtest.h>
 

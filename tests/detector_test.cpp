@@ -1,7 +1,7 @@
 // SymmetryDetector (detector.h): the stages of Algorithm 1 one by one, with the caller's
 // own P1, give the map DetectSymmetry gives for those pairs; and the default script is
 // the stages in order.
-#include "pcofm/detector.h"
+#include "pcofm/symmetry/detector.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "pcofm/bend.h"
 #include "pcofm/error.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/shapes.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 
 namespace pcofm {
 namespace {

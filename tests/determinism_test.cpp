@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "pcofm/mesh_io.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/shapes.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/shapes.h"
 #include "support/mesh_fixtures.h"
 #include "support/testing.h"
 

@@ -1,12 +1,12 @@
-#include "pcofm/eigenbasis.h"
+#include "pcofm/geometry/eigenbasis.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "pcofm/error.h"
-#include "pcofm/laplacian.h"
-#include "pcofm/shapes.h"
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/tools/shapes.h"
 #include "support/test_shapes.h"
 
 namespace pcofm {

@@ -1,4 +1,4 @@
-#include "pcofm/establish_pairs.h"
+#include "pcofm/symmetry/establish_pairs.h"
 
 #include <gtest/gtest.h>
 

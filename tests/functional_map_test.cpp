@@ -1,4 +1,4 @@
-#include "pcofm/functional_map.h"
+#include "pcofm/fmap/functional_map.h"
 #include "support/random_matrices.h"
 
 #include <ceres/gradient_checker.h>
@@ -9,7 +9,7 @@
 #include <random>
 
 #include "pcofm/error.h"
-#include "pcofm/residuals.h"
+#include "pcofm/fmap/residuals.h"
 
 namespace pcofm {
 namespace {

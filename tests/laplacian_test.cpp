@@ -1,11 +1,11 @@
-#include "pcofm/laplacian.h"
+#include "pcofm/geometry/laplacian.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "pcofm/error.h"
-#include "pcofm/shapes.h"
+#include "pcofm/tools/shapes.h"
 #include "support/test_shapes.h"
 
 namespace pcofm {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "pcofm/mesh_io.h"
-#include "pcofm/mesh_validation.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/mesh/mesh_validation.h"
 #include "support/testing.h"
 
 namespace pcofm {

@@ -1,4 +1,4 @@
-#include "pcofm/mesh_io.h"
+#include "pcofm/mesh/mesh_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "pcofm/error.h"
-#include "pcofm/shapes.h"
+#include "pcofm/tools/shapes.h"
 #include "support/mesh_fixtures.h"
 #include "support/testing.h"
 

@@ -1,4 +1,4 @@
-#include "pcofm/mesh_validation.h"
+#include "pcofm/mesh/mesh_validation.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,8 +11,8 @@
 #include <string>
 
 #include "pcofm/error.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/shapes.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/tools/shapes.h"
 #include "support/mesh_fixtures.h"
 
 namespace pcofm {

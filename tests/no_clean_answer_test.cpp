@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "pcofm/mesh_io.h"
+#include "pcofm/mesh/mesh_io.h"
 #include "support/mesh_fixtures.h"
 #include "support/testing.h"
 

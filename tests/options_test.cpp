@@ -1,4 +1,4 @@
-#include "pcofm/options.h"
+#include "pcofm/symmetry/options.h"
 
 #include <gtest/gtest.h>
 

@@ -1,18 +1,18 @@
 // Algorithm 1 stage by stage, and end to end, on mirror-built shapes whose
-// symmetry is known exactly (pcofm/shapes.h), bent near-isometrically.
+// symmetry is known exactly (pcofm/tools/shapes.h), bent near-isometrically.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "pcofm/bend.h"
-#include "pcofm/convert_map.h"
-#include "pcofm/evaluation.h"
-#include "pcofm/geodesics.h"
-#include "pcofm/orientation.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/pointwise_map.h"
-#include "pcofm/shapes.h"
+#include "pcofm/fmap/convert_map.h"
+#include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/geometry/geodesics.h"
+#include "pcofm/geometry/orientation.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/evaluation.h"
+#include "pcofm/tools/shapes.h"
 
 namespace pcofm {
 namespace {

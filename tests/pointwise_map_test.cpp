@@ -1,4 +1,4 @@
-#include "pcofm/pointwise_map.h"
+#include "pcofm/fmap/pointwise_map.h"
 #include "support/random_matrices.h"
 
 #include <gtest/gtest.h>

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "pcofm/error.h"
-#include "pcofm/npy.h"
-#include "pcofm/problem_io.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/problem_io.h"
+#include "pcofm/fmap/solvers.h"
+#include "pcofm/mesh/npy.h"
 #include "support/mesh_fixtures.h"
 #include "support/random_matrices.h"
 #include "support/testing.h"

@@ -1,7 +1,7 @@
 // The Riemannian derivatives of Eq. 6 on O(k) (riemannian_hessian.h) and the
 // per-term derivative checks (derivative_check.h): every built-in term, a user term
 // with and one without a Hessian product, both W structures, both components.
-#include "pcofm/riemannian_hessian.h"
+#include "pcofm/fmap/riemannian_hessian.h"
 #include "support/random_matrices.h"
 
 #include <gtest/gtest.h>
@@ -11,8 +11,8 @@
 #include <memory>
 #include <random>
 
-#include "pcofm/derivative_check.h"
 #include "pcofm/error.h"
+#include "pcofm/fmap/derivative_check.h"
 
 namespace pcofm {
 namespace {

@@ -1,4 +1,4 @@
-#include "pcofm/sdf.h"
+#include "pcofm/geometry/sdf.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "pcofm/error.h"
-#include "pcofm/shapes.h"
+#include "pcofm/tools/shapes.h"
 #include "support/test_shapes.h"
 
 namespace pcofm {

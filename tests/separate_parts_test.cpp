@@ -1,18 +1,18 @@
 // MapSeparateParts: pieces that are not part of the body (teeth, eyes, isolated
 // vertices) get the mirror of their position under the local mirror of the body
-// map. The shapes are mirror-built (pcofm/shapes.h), so the true mirror of every
+// map. The shapes are mirror-built (pcofm/tools/shapes.h), so the true mirror of every
 // vertex, body or piece, is known exactly.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "pcofm/bend.h"
 #include "pcofm/error.h"
-#include "pcofm/laplacian.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/separate_parts.h"
-#include "pcofm/shapes.h"
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/symmetry/separate_parts.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 
 namespace pcofm {
 namespace {

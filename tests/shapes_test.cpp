@@ -1,4 +1,4 @@
-#include "pcofm/shapes.h"
+#include "pcofm/tools/shapes.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "pcofm/error.h"
-#include "pcofm/mesh_validation.h"
+#include "pcofm/mesh/mesh_validation.h"
 
 namespace pcofm {
 namespace {

@@ -1,4 +1,4 @@
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/solvers.h"
 #include "support/random_matrices.h"
 
 #include <gtest/gtest.h>

@@ -6,9 +6,9 @@
 #include <random>
 #include <string>
 
-#include "pcofm/derivative_check.h"
-#include "pcofm/functional_map.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/derivative_check.h"
+#include "pcofm/fmap/functional_map.h"
+#include "pcofm/fmap/solvers.h"
 #include "support/random_matrices.h"
 
 namespace pcofm {

@@ -1,4 +1,4 @@
-// compare_solvers: every solver of pcofm/solvers.h on one FunctionalMapProblem.
+// compare_solvers: every solver of pcofm/fmap/solvers.h on one FunctionalMapProblem.
 //
 // Builds the problem the pipeline solves for C1 (Eq. 6: HKS/WKS descriptors,
 // the regions of the detected symmetric pairs, the Laplacian commutativity) on
@@ -24,13 +24,13 @@
 
 #include <Eigen/Core>
 
-#include "pcofm/bend.h"
-#include "pcofm/constraints.h"
-#include "pcofm/functional_map.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/pointwise_map.h"
-#include "pcofm/shapes.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/functional_map.h"
+#include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/fmap/solvers.h"
+#include "pcofm/symmetry/constraints.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 
 int main(int argc, char** argv) {
   int k = 24;

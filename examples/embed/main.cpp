@@ -23,9 +23,9 @@
 
 #include <Eigen/Core>
 
-#include "pcofm/bend.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/shapes.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 
 namespace {
 

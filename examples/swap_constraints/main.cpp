@@ -2,7 +2,7 @@
 // own, reweight the terms, re-solve, and see what changed.
 //
 // The functional map problem of Eq. 6 is a FunctionalMapProblem of named,
-// weighted terms (pcofm/functional_map.h). This program
+// weighted terms (pcofm/fmap/functional_map.h). This program
 //   1. prepares a bent mirror-built animal (its true symmetry is known) and runs
 //      DetectSymmetry, whose reliable regions give the "regions" term;
 //   2. builds the pipeline's C1 problem (descriptors + regions + laplacian) and
@@ -23,13 +23,13 @@
 
 #include <Eigen/Core>
 
-#include "pcofm/bend.h"
-#include "pcofm/constraints.h"
-#include "pcofm/functional_map.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/pointwise_map.h"
-#include "pcofm/shapes.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/functional_map.h"
+#include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/fmap/solvers.h"
+#include "pcofm/symmetry/constraints.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 
 namespace {
 

@@ -9,17 +9,17 @@
 
 #include "bindings.h"
 #include "convert.h"
-#include "pcofm/agd.h"
-#include "pcofm/bend.h"
-#include "pcofm/descriptors.h"
-#include "pcofm/eigenbasis.h"
 #include "pcofm/error.h"
-#include "pcofm/geodesics.h"
-#include "pcofm/laplacian.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/sdf.h"
-#include "pcofm/shapes.h"
-#include "pcofm/visualization.h"
+#include "pcofm/geometry/agd.h"
+#include "pcofm/geometry/descriptors.h"
+#include "pcofm/geometry/eigenbasis.h"
+#include "pcofm/geometry/geodesics.h"
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/geometry/sdf.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
+#include "pcofm/tools/visualization.h"
 
 namespace pcofm::python {
 namespace {

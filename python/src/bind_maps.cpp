@@ -8,9 +8,9 @@
 #include "bindings.h"
 #include "convert.h"
 #include "pcofm/error.h"
-#include "pcofm/functional_map.h"
-#include "pcofm/pointwise_map.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/functional_map.h"
+#include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/fmap/solvers.h"
 
 namespace pcofm::python {
 namespace {
@@ -167,8 +167,7 @@ void BindMaps(py::module_& m) {
           py::arg("C"), "Every term's value at C: [{name, kind, weight, value, weighted}].")
       .def("truncated", &FunctionalMapProblem::Truncated, py::arg("k0"))
       .def("solve", &Solve, py::arg("solver") = SolverName(SolverOptions{}.solver),
-           py::arg("start") = py::none(),
-           py::arg("basis") = py::none(), py::arg("determinant") = 0,
+           py::arg("start") = py::none(), py::arg("basis") = py::none(), py::arg("determinant") = 0,
            py::arg("max_iterations") = SolverOptions{}.max_iterations,
            py::arg("gradient_tolerance") = SolverOptions{}.gradient_tolerance,
            py::arg("function_tolerance") = SolverOptions{}.function_tolerance,

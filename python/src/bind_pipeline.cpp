@@ -10,9 +10,9 @@
 #include "bindings.h"
 #include "convert.h"
 #include "pcofm/error.h"
-#include "pcofm/options.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/report.h"
+#include "pcofm/symmetry/options.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/report.h"
 
 namespace pcofm::python {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <pybind11/pybind11.h>
 
-#include "pcofm/pipeline.h"
+#include "pcofm/symmetry/pipeline.h"
 
 namespace pcofm::python {
 

@@ -21,7 +21,7 @@
 
 #include <Eigen/Core>
 
-#include "pcofm/mesh.h"
+#include "pcofm/mesh/mesh.h"
 
 namespace pcofm::python {
 

@@ -7,7 +7,7 @@
 //  - pcofm::Error becomes pcofm.Error (a subclass of ValueError) with the same
 //    message "subject: problem", and attributes .subject and .problem;
 //  - every call that can take long releases the GIL while the library works;
-//  - options are the dotted names of pcofm/options.h, passed in as JSON text
+//  - options are the dotted names of pcofm/symmetry/options.h, passed in as JSON text
 //    (nested or flat, as an options file), so names, parsing and error
 //    messages are the library's own.
 #include <pybind11/pybind11.h>

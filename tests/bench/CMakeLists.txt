@@ -6,5 +6,6 @@ file(GLOB PCOFM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(src ${PCOFM_BENCHES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE pcofm benchmark::benchmark pcofm_warnings)
+  target_link_libraries(${name} PRIVATE pcofm pcofm_tools benchmark::benchmark pcofm_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # shift_invert_bench
 endforeach()

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "pcofm/geodesics.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/mesh_validation.h"
-#include "pcofm/sdf.h"
+#include "pcofm/geometry/geodesics.h"
+#include "pcofm/geometry/sdf.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/mesh/mesh_validation.h"
 
 namespace {
 

@@ -15,13 +15,13 @@
 #include <string>
 #include <vector>
 
-#include "pcofm/agd.h"
-#include "pcofm/descriptors.h"
-#include "pcofm/eigenbasis.h"
-#include "pcofm/geodesics.h"
-#include "pcofm/laplacian.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/sdf.h"
+#include "pcofm/geometry/agd.h"
+#include "pcofm/geometry/descriptors.h"
+#include "pcofm/geometry/eigenbasis.h"
+#include "pcofm/geometry/geodesics.h"
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/geometry/sdf.h"
+#include "pcofm/mesh/mesh_io.h"
 
 namespace {
 

@@ -15,9 +15,9 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "pcofm/problem_io.h"
-#include "pcofm/riemannian_hessian.h"
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/problem_io.h"
+#include "pcofm/fmap/riemannian_hessian.h"
+#include "pcofm/fmap/solvers.h"
 
 namespace {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "pcofm/mesh_io.h"
-#include "pcofm/mesh_validation.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/mesh/mesh_validation.h"
 
 namespace {
 

@@ -2,8 +2,8 @@
 //   build/tests/bench/shapes_bench --benchmark_filter=Animal
 #include <benchmark/benchmark.h>
 
-#include "pcofm/bend.h"
-#include "pcofm/shapes.h"
+#include "pcofm/tools/bend.h"
+#include "pcofm/tools/shapes.h"
 
 namespace {
 

@@ -13,9 +13,9 @@
 #include <memory>
 #include <string>
 
-#include "../../lib/src/sparse_cholesky.h"
-#include "pcofm/laplacian.h"
-#include "pcofm/mesh_io.h"
+#include "geometry/sparse_cholesky.h"  // internal (lib/src)
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/mesh/mesh_io.h"
 
 namespace {
 

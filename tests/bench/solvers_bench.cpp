@@ -23,7 +23,7 @@
 
 #include <Eigen/QR>
 
-#include "pcofm/solvers.h"
+#include "pcofm/fmap/solvers.h"
 
 namespace {
 

@@ -3,19 +3,20 @@
 # (CGAL, Ceres) need not be built with the fuzzing instrumentation.
 #   mesh_fuzzer        first byte picks the format (auto, off, obj, ply, stl)
 #   off_fuzzer, obj_fuzzer, ply_fuzzer, stl_fuzzer   one reader each (ASCII and binary)
-#   options_fuzzer     options files, JSON and YAML subset
+#   options_fuzzer     options files, JSON and YAML
 # Seed corpora: tests/data/fuzz/<target>/ (also replayed by fuzz_regression_test).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "PCOFM_BUILD_FUZZERS needs clang (libFuzzer)")
 endif()
 file(GLOB PCOFM_READER_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/lib/src/mesh_io*.cpp ${PROJECT_SOURCE_DIR}/lib/src/atomic_file.cpp
-  ${PROJECT_SOURCE_DIR}/lib/src/mesh_validation.cpp)
+  ${PROJECT_SOURCE_DIR}/lib/src/mesh/mesh_io*.cpp ${PROJECT_SOURCE_DIR}/lib/src/mesh/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/lib/src/mesh/mesh_validation.cpp)
 
 # fuzz_targets.h includes options.h, so pipeline.h and the solver headers
 # (header-only use of Ceres).
 function(pcofm_fuzz_flags name)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/tests
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/lib/src
+                             ${PROJECT_SOURCE_DIR}/tests
                              ${PROJECT_SOURCE_DIR}/manifolds/include
                              $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -g)
@@ -26,7 +27,7 @@ endfunction()
 # The parsers, compiled once for all targets.
 add_library(pcofm_fuzz_readers OBJECT ${PCOFM_READER_SOURCES})
 pcofm_fuzz_flags(pcofm_fuzz_readers)
-add_library(pcofm_fuzz_options OBJECT ${PROJECT_SOURCE_DIR}/lib/src/options.cpp)
+add_library(pcofm_fuzz_options OBJECT ${PROJECT_SOURCE_DIR}/lib/src/symmetry/options.cpp)
 pcofm_fuzz_flags(pcofm_fuzz_options)
 
 function(pcofm_add_fuzzer name)
@@ -45,3 +46,6 @@ foreach(fmt off obj ply stl)
 endforeach()
 pcofm_add_fuzzer(options_fuzzer options_fuzzer.cpp $<TARGET_OBJECTS:pcofm_fuzz_options>
                  $<TARGET_OBJECTS:pcofm_fuzz_readers>)
+# The option declarations name the solvers (SolverName, solvers.cpp) and YAML is
+# yaml-cpp's: the rest comes from the library, uninstrumented.
+target_link_libraries(options_fuzzer PRIVATE pcofm yaml-cpp)

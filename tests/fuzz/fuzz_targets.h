@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "pcofm/error.h"
-#include "pcofm/mesh_io.h"
-#include "pcofm/mesh_validation.h"
-#include "pcofm/options.h"
+#include "pcofm/mesh/mesh_io.h"
+#include "pcofm/mesh/mesh_validation.h"
+#include "pcofm/symmetry/options.h"
 
 namespace pcofm::fuzz {
 

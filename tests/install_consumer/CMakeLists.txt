@@ -9,4 +9,4 @@ message(STATUS "pcofm ${pcofm_VERSION} from ${pcofm_DIR}")
 
 add_executable(consumer main.cpp)
 # pcofm::pcofm brings the include paths (manifolds too), C++17 and the dependencies.
-target_link_libraries(consumer PRIVATE pcofm::pcofm)
+target_link_libraries(consumer PRIVATE pcofm::pcofm pcofm::tools)

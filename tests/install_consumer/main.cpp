@@ -11,8 +11,8 @@
 
 #include "pcofm/error.h"
 #include "pcofm/manifolds/orthogonal_group.h"
-#include "pcofm/pipeline.h"
-#include "pcofm/shapes.h"
+#include "pcofm/symmetry/pipeline.h"
+#include "pcofm/tools/shapes.h"
 
 int main() {
   // The manifold header, on its own.

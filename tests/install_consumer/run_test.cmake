@@ -21,7 +21,7 @@ set(prefix "${WORK_DIR}/prefix")
 file(REMOVE_RECURSE "${WORK_DIR}")
 run("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 
-foreach(f include/pcofm/pipeline.h include/pcofm/manifolds/orthogonal_group.h
+foreach(f include/pcofm/symmetry/pipeline.h include/pcofm/manifolds/orthogonal_group.h
           lib/cmake/pcofm/pcofmConfig.cmake lib/cmake/pcofm/pcofmConfigVersion.cmake
           lib/cmake/pcofm/pcofmTargets.cmake)
   if(NOT EXISTS "${prefix}/${f}")

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "pcofm/mesh.h"
+#include "pcofm/mesh/mesh.h"
 
 namespace pcofm::testing {
 

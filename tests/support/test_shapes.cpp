@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "pcofm/shapes.h"
+#include "pcofm/tools/shapes.h"
 
 namespace pcofm::testing {
 

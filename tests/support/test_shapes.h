@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "pcofm/mesh.h"
+#include "pcofm/mesh/mesh.h"
 
 namespace pcofm::testing {
 

@@ -1,0 +1,52 @@
+// pcofm/symmetry/map_verification.h - how far a vertex map T: V -> V is from an isometric
+// reflection, without ground truth: the detector's confidence.
+//
+// On a shape V (#V x 3, unit area, so eps = sqrt(area / (20 pi)) = 0.126 is the
+// benchmark's threshold) with faces F (#F x 3) and the AGD sources S with their
+// distance columns (agd.h), for T (#V, T[v] the image of v):
+//   involution_rate       fraction of v with |T(T(v)) - v| < eps (Euclidean, which
+//                         bounds the geodesic distance from below)
+//   distortion            mean over source pairs (s, t) of |d(s, T t) - d(T s, t)| / D,
+//                         zero for any isometric involution, large for a map that
+//                         mixes a symmetry on one part with the identity on another
+//   orientation_reversal  of the faces (a, b, c) that T maps onto faces, the fraction
+//                         mapped onto (c, b, a): ~1 for a reflection, ~0 for a rotation
+//                         (a table's half-turn) or the identity; 1 when fewer than 10
+//                         faces map onto faces (too noisy to tell)
+//   confidence = involution_rate x clamp(1.5 - distortion D / eps, 0, 1)
+//                x clamp((orientation_reversal - 0.5) / 0.4, 0, 1), in [0, 1];
+//   reliable = confidence >= 0.5.
+// A correct map is noisy at the eps scale (TOSCA wolf2 and dog5, 99.5-100% of the
+// benchmark points right: T(T(v)) within eps for 96-97% of v, distortion 0.33-0.39
+// eps), while a map that swaps a limb wrongly is off by a limb's length, many eps.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pcofm/geometry/agd.h"
+
+namespace pcofm {
+
+struct MapVerification {
+  double involution_rate = 0;
+  double distortion = 0;  // / D, the maximum geodesic distance
+  double orientation_reversal = 0;
+  double confidence = 0;
+  bool reliable = false;
+};
+
+// V: #V x 3 at unit area; D: the maximum geodesic distance of V (agd.max_geodesic_distance).
+MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
+                          double D, const std::vector<int>& T);
+
+// The measures one by one. tolerance: eps in V's units.
+double InvolutionRate(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance);
+double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T);
+// image[i] = T(agd.sources[i]).
+double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D);
+// Mean d(s, T s) / D over the sources: how far the map moves points (~0: the identity).
+double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, double D);
+
+}  // namespace pcofm

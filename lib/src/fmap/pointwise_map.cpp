@@ -1,0 +1,344 @@
+#include "pcofm/fmap/pointwise_map.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <nanoflann.hpp>
+
+#include "pcofm/error.h"
+#include "pcofm/parallel.h"
+
+namespace pcofm {
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+std::string Shape(const Eigen::MatrixXd& M) {
+  return std::to_string(M.rows()) + " x " + std::to_string(M.cols());
+}
+
+// Rows of a row-major array; the tree may use only the first `dim` of `stride` columns.
+struct RowAdaptor {
+  const double* data = nullptr;
+  size_t count = 0;
+  size_t stride = 0;
+  size_t kdtree_get_point_count() const { return count; }
+  double kdtree_get_pt(size_t i, size_t d) const { return data[i * stride + d]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+};
+
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Adaptor<double, RowAdaptor>,
+                                                   RowAdaptor, -1, uint32_t>;
+
+// Squared distance between two d-vectors, stopping early once it exceeds `bound`.
+inline double SquaredDistance(const double* a, const double* b, int d, double bound) {
+  double s = 0.0;
+  int i = 0;
+  for (; i + 4 <= d; i += 4) {
+    const double d0 = a[i] - b[i], d1 = a[i + 1] - b[i + 1], d2 = a[i + 2] - b[i + 2],
+                 d3 = a[i + 3] - b[i + 3];
+    s += d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
+    if (s > bound) return s;
+  }
+  for (; i < d; ++i) {
+    const double di = a[i] - b[i];
+    s += di * di;
+  }
+  return s;
+}
+
+int NumThreads(const PointwiseMapOptions& options, Eigen::Index work) {
+  int n = options.num_threads > 0 ? options.num_threads : DefaultThreads();
+  n = std::max(1, n);
+  // Not worth a thread for fewer than ~2000 queries.
+  return static_cast<int>(std::min<Eigen::Index>(n, std::max<Eigen::Index>(1, work / 2000)));
+}
+
+class NearestSearch {
+ public:
+  NearestSearch(const RowMatrix& points, const PointwiseMapOptions& options)
+      : points_(points), options_(options), d_(static_cast<int>(points.cols())) {
+    if (options.method == NearestNeighborMethod::kBruteForce) {
+      sq_norms_ = points_.rowwise().squaredNorm();
+      return;
+    }
+    tree_dims_ = d_;
+    if (options.method == NearestNeighborMethod::kKdTreeReranked) {
+      tree_dims_ = std::clamp(options.kdtree_dims, 1, d_);
+      // Distances are rotation invariant: rotate to the principal axes of the points so
+      // that the tree's leading coordinates carry most of the spread (tighter partial
+      // bounds). Queries get the same rotation.
+      mean_ = points_.colwise().mean();
+      points_.rowwise() -= mean_;
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> pca(points_.transpose() * points_);
+      rotation_ = pca.eigenvectors().rowwise().reverse();  // descending variance
+      points_ = (points_ * rotation_).eval();
+    }
+    adaptor_.data = points_.data();
+    adaptor_.count = static_cast<size_t>(points_.rows());
+    adaptor_.stride = static_cast<size_t>(d_);
+    const nanoflann::KDTreeSingleIndexAdaptorParams params(std::max(1, options.leaf_size));
+    tree_ = std::make_unique<KdTree>(tree_dims_, adaptor_, params);
+    // Store the points in the tree's leaf order (each leaf contiguous in memory) and
+    // rebuild: the same splits, ~1.3x faster queries from locality.
+    order_.assign(tree_->vAcc.begin(), tree_->vAcc.end());
+    RowMatrix sorted(points_.rows(), d_);
+    for (size_t i = 0; i < order_.size(); ++i) sorted.row(i) = points_.row(order_[i]);
+    points_.swap(sorted);
+    adaptor_.data = points_.data();
+    tree_ = std::make_unique<KdTree>(tree_dims_, adaptor_, params);
+  }
+
+  // Nearest row of points_ for each row of queries (same width).
+  void Query(const RowMatrix& queries, std::vector<int>* index, Eigen::VectorXd* dist) const {
+    const Eigen::Index m = queries.rows();
+    index->assign(static_cast<size_t>(m), -1);
+    dist->resize(m);
+    const int threads = NumThreads(options_, m);
+    if (options_.method == NearestNeighborMethod::kBruteForce) {
+      ParallelRanges(m, threads, [&](long long b, long long e) {
+        BruteForce(queries, static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(e), index,
+                   dist);
+      });
+      return;
+    }
+    const bool rotate = rotation_.size() > 0;
+    ParallelRanges(m, threads, [&](long long b, long long e) {
+      std::vector<uint32_t> idx;
+      std::vector<double> d2;
+      std::vector<std::pair<uint32_t, double>> matches;
+      Eigen::RowVectorXd rotated(d_);
+      for (Eigen::Index q = b; q < e; ++q) {
+        double best = 0;
+        const double* qp = queries.row(q).data();
+        if (rotate) {
+          rotated.noalias() = (queries.row(q) - mean_) * rotation_;
+          qp = rotated.data();
+        }
+        const int i = Nearest(qp, &best, &idx, &d2, &matches);
+        (*index)[q] = order_[i];
+        (*dist)(q) = std::sqrt(best);
+      }
+    });
+  }
+
+ private:
+  int Nearest(const double* q, double* best_d2, std::vector<uint32_t>* idx, std::vector<double>* d2,
+              std::vector<std::pair<uint32_t, double>>* matches) const {
+    if (tree_dims_ == d_) {
+      uint32_t i = 0;
+      double d = 0;
+      tree_->knnSearch(q, 1, &i, &d);
+      *best_d2 = d;
+      return static_cast<int>(i);
+    }
+    // Partial-dimension candidates, re-ranked by their full distance.
+    const size_t want = static_cast<size_t>(
+        std::clamp<Eigen::Index>(options_.rerank_candidates, 1, points_.rows()));
+    idx->resize(want);
+    d2->resize(want);
+    const size_t got = tree_->knnSearch(q, want, idx->data(), d2->data());
+    double best = std::numeric_limits<double>::infinity();
+    int best_i = -1;
+    for (size_t c = 0; c < got; ++c) {
+      const double full = SquaredDistance(q, points_.row((*idx)[c]).data(), d_, best);
+      if (full < best) {
+        best = full;
+        best_i = static_cast<int>((*idx)[c]);
+      }
+    }
+    // A partial distance never exceeds the full one: if the farthest candidate is
+    // already at least `best` away in the partial dimensions, nobody else can win.
+    if (got < static_cast<size_t>(points_.rows()) && (*d2)[got - 1] < best) {
+      matches->clear();
+      tree_->radiusSearch(q, best, *matches, nanoflann::SearchParams(32, 0.0f, false));
+      for (const auto& [i, partial] : *matches) {
+        if (partial >= best) continue;
+        const double full = SquaredDistance(q, points_.row(i).data(), d_, best);
+        if (full < best) {
+          best = full;
+          best_i = static_cast<int>(i);
+        }
+      }
+    }
+    *best_d2 = best;
+    return best_i;
+  }
+
+  void BruteForce(const RowMatrix& queries, Eigen::Index begin, Eigen::Index end,
+                  std::vector<int>* index, Eigen::VectorXd* dist) const {
+    constexpr Eigen::Index kBlock = 256;
+    Eigen::MatrixXd D;
+    for (Eigen::Index b = begin; b < end; b += kBlock) {
+      const Eigen::Index rows = std::min(kBlock, end - b);
+      // D(p, q) = ||p||^2 - 2 p.q  (+ ||q||^2, the same for every p)
+      D.noalias() = points_ * queries.middleRows(b, rows).transpose();
+      for (Eigen::Index q = 0; q < rows; ++q) {
+        Eigen::Index best = 0;
+        (sq_norms_ - 2.0 * D.col(q)).minCoeff(&best);
+        const double* qp = queries.row(b + q).data();
+        (*index)[b + q] = static_cast<int>(best);
+        (*dist)(b + q) = std::sqrt(SquaredDistance(qp, points_.row(best).data(), d_,
+                                                   std::numeric_limits<double>::infinity()));
+      }
+    }
+  }
+
+  RowMatrix points_;
+  PointwiseMapOptions options_;
+  int d_;
+  int tree_dims_ = 0;
+  Eigen::VectorXd sq_norms_;
+  RowAdaptor adaptor_;
+  std::unique_ptr<KdTree> tree_;
+  std::vector<int> order_;    // row i of points_ is input row order_[i]
+  Eigen::RowVectorXd mean_;   // kKdTreeReranked: centring and
+  Eigen::MatrixXd rotation_;  // principal axes (d x d)
+};
+
+void CheckBasis(const Eigen::MatrixXd& basis, int k, const std::string& name) {
+  if (basis.rows() < 1) throw Error(name, "is empty");
+  if (basis.cols() < k)
+    throw Error(name, "has " + std::to_string(basis.cols()) + " columns but C is " +
+                          std::to_string(k) + " x " + std::to_string(k));
+}
+
+void CheckC(const Eigen::MatrixXd& C) {
+  if (C.rows() < 1 || C.rows() != C.cols())
+    throw Error("C", "must be a non-empty square matrix, got " + Shape(C));
+  if (!C.allFinite()) throw Error("C", "has non-finite entries");
+}
+
+}  // namespace
+
+std::vector<int> NearestRows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& queries,
+                             const PointwiseMapOptions& options, Eigen::VectorXd* distances) {
+  if (points.rows() < 1 || points.cols() < 1) throw Error("points", "is empty");
+  if (queries.cols() != points.cols())
+    throw Error("queries", "is " + Shape(queries) + " but points is " + Shape(points));
+  if (!points.allFinite()) throw Error("points", "has non-finite entries");
+  if (!queries.allFinite()) throw Error("queries", "has non-finite entries");
+  if (points.rows() > std::numeric_limits<int>::max() - 1) throw Error("points", "too many rows");
+  const NearestSearch search(points, options);
+  std::vector<int> index;
+  Eigen::VectorXd dist;
+  search.Query(queries, &index, &dist);
+  if (distances != nullptr) *distances = dist;
+  return index;
+}
+
+std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C,
+                                       const Eigen::MatrixXd& source_basis,
+                                       const Eigen::MatrixXd& target_basis,
+                                       const PointwiseMapOptions& options) {
+  CheckC(C);
+  const Eigen::Index k = C.rows();
+  CheckBasis(source_basis, static_cast<int>(k), "source_basis");
+  CheckBasis(target_basis, static_cast<int>(k), "target_basis");
+  const Eigen::MatrixXd queries = source_basis.leftCols(k) * C.transpose();
+  return NearestRows(target_basis.leftCols(k), queries, options);
+}
+
+std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C, const Eigen::MatrixXd& basis,
+                                       const PointwiseMapOptions& options) {
+  return FunctionalToPointwise(C, basis, basis, options);
+}
+
+std::vector<int> FunctionalToPointwise(const Eigen::MatrixXd& C, const Eigen::MatrixXd& basis,
+                                       const std::vector<SearchGroup>& groups,
+                                       bool unrestricted_rest, const PointwiseMapOptions& options) {
+  CheckC(C);
+  const Eigen::Index k = C.rows();
+  CheckBasis(basis, static_cast<int>(k), "basis");
+  const Eigen::Index n = basis.rows();
+  const Eigen::MatrixXd Phi = basis.leftCols(k);
+  const Eigen::MatrixXd queries = Phi * C.transpose();
+  std::vector<int> owner(static_cast<size_t>(n), -1);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].targets.empty())
+      throw Error("groups", "group " + std::to_string(g) + " has no candidate vertices");
+    for (int v : groups[g].sources) {
+      if (v < 0 || v >= n)
+        throw Error("groups", "group " + std::to_string(g) + " names source vertex " +
+                                  std::to_string(v) + " of " + std::to_string(n));
+      owner[v] = static_cast<int>(g);
+    }
+    for (int v : groups[g].targets)
+      if (v < 0 || v >= n)
+        throw Error("groups", "group " + std::to_string(g) + " names candidate vertex " +
+                                  std::to_string(v) + " of " + std::to_string(n));
+  }
+  std::vector<int> T(static_cast<size_t>(n), -1);
+  auto solve = [&](const std::vector<int>& sources, const std::vector<int>* targets) {
+    if (sources.empty()) return;
+    Eigen::MatrixXd Q(static_cast<Eigen::Index>(sources.size()), k);
+    for (size_t i = 0; i < sources.size(); ++i) Q.row(i) = queries.row(sources[i]);
+    if (targets == nullptr) {
+      const auto idx = NearestRows(Phi, Q, options);
+      for (size_t i = 0; i < sources.size(); ++i) T[sources[i]] = idx[i];
+      return;
+    }
+    Eigen::MatrixXd P(static_cast<Eigen::Index>(targets->size()), k);
+    for (size_t i = 0; i < targets->size(); ++i) P.row(i) = Phi.row((*targets)[i]);
+    const auto idx = NearestRows(P, Q, options);
+    for (size_t i = 0; i < sources.size(); ++i) T[sources[i]] = (*targets)[idx[i]];
+  };
+  for (size_t g = 0; g < groups.size(); ++g) {
+    std::vector<int> sources;
+    for (int v : groups[g].sources)
+      if (owner[v] == static_cast<int>(g)) sources.push_back(v);
+    std::sort(sources.begin(), sources.end());
+    sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+    solve(sources, &groups[g].targets);
+  }
+  if (unrestricted_rest) {
+    std::vector<int> rest;
+    for (Eigen::Index v = 0; v < n; ++v)
+      if (owner[v] < 0) rest.push_back(static_cast<int>(v));
+    solve(rest, nullptr);
+  }
+  return T;
+}
+
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& preimage,
+                                      const Eigen::MatrixXd& source_basis,
+                                      const Eigen::MatrixXd& target_basis,
+                                      const Eigen::VectorXd& target_weights, int k) {
+  if (k <= 0) k = static_cast<int>(source_basis.cols());
+  if (k < 1 || source_basis.cols() < k || target_basis.cols() < k)
+    throw Error("map", "the bases have fewer than k = " + std::to_string(k) + " columns");
+  const Eigen::Index n_target = target_basis.rows(), n_source = source_basis.rows();
+  if (static_cast<Eigen::Index>(preimage.size()) != n_target)
+    throw Error("map", "has " + std::to_string(preimage.size()) + " entries but the target has " +
+                           std::to_string(n_target) + " vertices");
+  if (target_weights.size() != n_target)
+    throw Error("map", "target_weights has " + std::to_string(target_weights.size()) +
+                           " entries but the target has " + std::to_string(n_target) + " vertices");
+  // (P Phi_M)(x, :) = Phi_M(S[x], :);  C = Phi_N^T diag(w) (P Phi_M).
+  Eigen::MatrixXd PPhi(n_target, k);
+  for (Eigen::Index x = 0; x < n_target; ++x) {
+    const int y = preimage[static_cast<size_t>(x)];
+    if (y < 0 || y >= n_source)
+      throw Error("map", "vertex " + std::to_string(x) + " has preimage " + std::to_string(y) +
+                             ", outside [0, " + std::to_string(n_source) + ")");
+    PPhi.row(x) = target_weights(x) * source_basis.row(y).head(k);
+  }
+  return target_basis.leftCols(k).transpose() * PPhi;
+}
+
+Eigen::MatrixXd PointwiseToFunctional(const std::vector<int>& preimage,
+                                      const Eigen::MatrixXd& basis, const Eigen::VectorXd& weights,
+                                      int k) {
+  return PointwiseToFunctional(preimage, basis, basis, weights, k);
+}
+
+}  // namespace pcofm

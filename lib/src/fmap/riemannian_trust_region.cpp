@@ -1,0 +1,231 @@
+// The Riemannian trust region with truncated CG on O(k) (solvers.h,
+// "riemannian-trust-region"). Tangent vectors are skew k x k matrices Omega
+// (riemannian_hessian.h); the trust region is measured in the preconditioner's norm
+// ||eta||_P^2 = <eta, P eta>, as in Steihaug's method and Manopt's tCG.
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include "fmap/solver_internal.h"
+#include "pcofm/fmap/riemannian_hessian.h"
+
+namespace pcofm::internal {
+namespace {
+
+using RowMatrix = OrthogonalGroupManifold::RowMatrix;
+
+double Dot(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return a.cwiseProduct(b).sum(); }
+
+// P^{-1}: an elementwise division by a symmetric positive matrix in the basis
+// V E_ab V^T (V empty: the standard basis), or the identity.
+struct InversePreconditioner {
+  Eigen::MatrixXd inverse_diagonal;  // empty: identity
+  Eigen::MatrixXd V;                 // empty: identity
+  // *z = P^{-1} r.
+  void Apply(const Eigen::MatrixXd& r, Eigen::MatrixXd* z) const {
+    if (inverse_diagonal.size() == 0) {
+      *z = r;
+    } else if (V.size() == 0) {
+      *z = r.cwiseProduct(inverse_diagonal);
+    } else {
+      work.noalias() = r * V;
+      rotated.noalias() = V.transpose() * work;
+      rotated = rotated.cwiseProduct(inverse_diagonal);
+      work.noalias() = V * rotated;
+      z->noalias() = work * V.transpose();
+      *z = 0.5 * (*z - z->transpose()).eval();  // exactly skew despite rounding
+    }
+  }
+  Eigen::MatrixXd operator()(const Eigen::MatrixXd& r) const {
+    Eigen::MatrixXd z;
+    Apply(r, &z);
+    return z;
+  }
+  mutable Eigen::MatrixXd work, rotated;
+};
+
+InversePreconditioner MakePreconditioner(const RiemannianDerivatives& model,
+                                         const TrustRegionOptions& o, double relative_gradient) {
+  InversePreconditioner p;
+  // Far from a critical point the steps follow the Frobenius metric (see solvers.h).
+  if (o.preconditioner == Preconditioner::kNone || relative_gradient >= o.precondition_below)
+    return p;
+  Eigen::MatrixXd d;
+  if (o.preconditioner == Preconditioner::kEigenbasisDiagonal) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(model.multiplier());
+    if (eig.info() == Eigen::Success && model.HessianDiagonal(eig.eigenvectors(), &d))
+      p.V = eig.eigenvectors();
+  }
+  if (p.V.size() == 0) d = model.HessianDiagonal();
+  d = d.cwiseAbs();
+  const double largest = d.maxCoeff();
+  if (!(largest > 0) || !std::isfinite(largest)) return InversePreconditioner{};
+  const double floor = o.preconditioner_floor * largest;
+  p.inverse_diagonal = d.cwiseMax(floor).cwiseInverse();
+  p.inverse_diagonal.diagonal().setOnes();  // the diagonal of a skew matrix is zero
+  // Scale P so that the gradient has the same P-norm as Frobenius norm: the radius then
+  // means the same step length whichever preconditioner runs (CG's iterates do not
+  // depend on the scale).
+  const Eigen::MatrixXd& g = model.gradient();
+  const double gg = Dot(g, g), gPg = Dot(g, p(g));
+  if (gg > 0 && gPg > 0) p.inverse_diagonal *= gg / gPg;
+  return p;
+}
+
+struct InnerResult {
+  Eigen::MatrixXd eta, Heta;
+  int iterations = 0;
+  bool boundary = false;  // stopped at the trust-region boundary or negative curvature
+};
+
+// Steihaug-Toint truncated CG for min <g, eta> + <H eta, eta> / 2, ||eta||_P <= radius.
+InnerResult TruncatedCg(const RiemannianDerivatives& model, const InversePreconditioner& Pinv,
+                        double radius, double target, int max_inner) {
+  const Eigen::MatrixXd& g = model.gradient();
+  const int k = model.k();
+  InnerResult out;
+  out.eta = Eigen::MatrixXd::Zero(k, k);
+  out.Heta = Eigen::MatrixXd::Zero(k, k);
+  Eigen::MatrixXd r = g, z, Hdelta;
+  Pinv.Apply(r, &z);
+  double z_r = Dot(z, r);
+  Eigen::MatrixXd delta = -z;
+  // P-norms: e_Pe = <eta, P eta>, e_Pd = <eta, P delta>, d_Pd = <delta, P delta>.
+  double e_Pe = 0, e_Pd = 0, d_Pd = z_r;
+  const double r0 = r.norm();
+  for (int j = 0; j < max_inner; ++j) {
+    Hdelta = model.HessianProduct(delta);
+    const double d_Hd = Dot(delta, Hdelta);
+    const double alpha = z_r / d_Hd;
+    const double e_Pe_new = e_Pe + 2.0 * alpha * e_Pd + alpha * alpha * d_Pd;
+    out.iterations = j + 1;
+    if (!(d_Hd > 0) || e_Pe_new >= radius * radius) {
+      // To the boundary along delta: tau >= 0 with ||eta + tau delta||_P = radius.
+      const double tau =
+          (-e_Pd + std::sqrt(std::max(0.0, e_Pd * e_Pd + d_Pd * (radius * radius - e_Pe)))) / d_Pd;
+      out.eta += tau * delta;
+      out.Heta += tau * Hdelta;
+      out.boundary = true;
+      return out;
+    }
+    out.eta += alpha * delta;
+    out.Heta += alpha * Hdelta;
+    e_Pe = e_Pe_new;
+    r += alpha * Hdelta;
+    if (r.norm() <= target * r0) return out;
+    Pinv.Apply(r, &z);
+    const double z_r_new = Dot(z, r);
+    const double beta = z_r_new / z_r;
+    z_r = z_r_new;
+    delta = beta * delta - z;
+    e_Pd = beta * (e_Pd + alpha * d_Pd);
+    d_Pd = z_r + beta * beta * d_Pd;
+  }
+  return out;
+}
+
+}  // namespace
+
+RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::MatrixXd& start,
+                              const SolverOptions& o, Clock::time_point t0) {
+  const int k = problem.k();
+  const TrustRegionOptions& tr = o.trust_region;
+  const OrthogonalGroupManifold manifold(k, o.retraction);
+  RiemannianDerivatives model(problem, o.retraction);
+  const int dim = manifold.TangentSize();
+  const int max_inner = tr.max_inner_iterations > 0 ? tr.max_inner_iterations : std::max(1, dim);
+  const double max_radius = tr.max_radius > 0 ? tr.max_radius : M_PI * std::sqrt(double(k));
+  double radius = tr.initial_radius > 0 ? tr.initial_radius : max_radius / 8.0;
+
+  RunInfo out;
+  double f = model.SetPoint(start);
+  out.initial_gradient_norm = model.gradient_norm();
+  const double g0 = GradientReference(problem, model.gradient_norm());
+  // The folded form's constants (tr Q + c) are large next to f's changes near the
+  // optimum: the ratio rho is regularised at that rounding level (as in Manopt).
+  const QuadraticForm& q = problem.quadratic_part();
+  const double scale = std::max({1.0, std::abs(f), std::abs(q.Q.trace() + q.c)});
+  const double rho_reg = 1e3 * std::numeric_limits<double>::epsilon() * scale;
+  auto relative = [&](double g) { return g0 > 0 ? g / g0 : 0.0; };
+  auto record = [&] {
+    if (o.trace) out.trace.push_back({SecondsSince(t0), f, relative(model.gradient_norm())});
+  };
+  record();
+
+  InversePreconditioner Pinv;
+  bool fresh = true;  // the model is at a new point (preconditioner to rebuild)
+  int it = 0;
+  Eigen::VectorXd d(dim);
+  RowMatrix X(k, k), Y(k, k);
+  for (;;) {
+    const double rel = relative(model.gradient_norm());
+    if (rel <= o.gradient_tolerance) {
+      out.termination = Termination::kGradientTolerance;
+      break;
+    }
+    if (it >= o.max_iterations) {
+      out.termination = Termination::kIterationLimit;
+      break;
+    }
+    if (SecondsSince(t0) > o.max_seconds) {
+      out.termination = Termination::kTimeLimit;
+      break;
+    }
+    ++it;
+    if (fresh) Pinv = MakePreconditioner(model, tr, rel);
+    fresh = false;
+    // Superlinear: ||r|| <= ||r_0|| min(kappa, rel^theta); but never more accurate than
+    // the outer tolerance needs (after the step the gradient is about the residual).
+    const double target =
+        std::min(tr.kappa, std::max(std::pow(rel, tr.theta), 0.5 * o.gradient_tolerance / rel));
+    const InnerResult inner = TruncatedCg(model, Pinv, radius, target, max_inner);
+    out.inner_iterations += inner.iterations;
+
+    const double model_decrease =
+        -(Dot(model.gradient(), inner.eta) + 0.5 * Dot(inner.Heta, inner.eta));
+    X = model.point();
+    manifold.SkewCoordinates(inner.eta, d.data());
+    manifold.Plus(X.data(), d.data(), Y.data());
+    const Eigen::MatrixXd candidate = Y;
+    const double f_new = model.Value(candidate);
+    const double rho = (f - f_new + rho_reg) / (std::max(model_decrease, 0.0) + rho_reg);
+    const double step = inner.eta.norm();
+    if (rho < 0.25) {
+      radius /= 4.0;
+    } else if (rho > 0.75 && inner.boundary) {
+      radius = std::min(2.0 * radius, max_radius);
+    }
+    const bool accept = rho > tr.acceptance && f_new <= f + rho_reg;
+    if (o.verbose)
+      LOG(INFO) << "rtr iteration " << it << " f " << f << " |grad| " << model.gradient_norm()
+                << " rho " << rho << " radius " << radius << " inner " << inner.iterations
+                << (accept ? " accepted" : " rejected");
+    if (accept) {
+      f = model.SetPoint(candidate);
+      fresh = true;
+      record();
+    }
+    // No step the model trusts is larger than the rounding of C itself: stop.
+    if (!accept && radius <= o.parameter_tolerance * std::sqrt(double(k))) {
+      out.termination = Termination::kStepTolerance;
+      break;
+    }
+    // (An accepted point that meets the gradient test is reported as such, above.)
+    if (accept && step <= o.parameter_tolerance * std::sqrt(double(k)) &&
+        relative(model.gradient_norm()) > o.gradient_tolerance) {
+      out.termination = Termination::kStepTolerance;
+      break;
+    }
+  }
+  out.C = model.point();
+  out.iterations = it;
+  out.gradient_norm = relative(model.gradient_norm());
+  out.hessian_products = model.hessian_products();
+  return out;
+}
+
+}  // namespace pcofm::internal

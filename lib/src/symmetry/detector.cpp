@@ -1,0 +1,386 @@
+#include "pcofm/symmetry/detector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "pcofm/error.h"
+#include "pcofm/fmap/convert_map.h"
+#include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/fmap/solvers.h"
+#include "pcofm/geometry/geodesics.h"
+#include "pcofm/geometry/orientation.h"
+#include "pcofm/symmetry/options.h"
+
+namespace pcofm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// T on the AGD sources only, by brute-force nearest neighbours (|S| queries).
+std::vector<int> MapSources(const Eigen::MatrixXd& C, const Eigen::MatrixXd& phi,
+                            const std::vector<int>& sources) {
+  const int k = static_cast<int>(C.rows());
+  Eigen::MatrixXd q(static_cast<Eigen::Index>(sources.size()), k);
+  for (size_t i = 0; i < sources.size(); ++i)
+    q.row(static_cast<Eigen::Index>(i)) = phi.row(sources[i]).leftCols(k) * C.transpose();
+  return NearestRows(phi.leftCols(k), q);
+}
+
+SampledZoomOutOptions ZoomOutOptionsOf(const DetectOptions& o) {
+  SampledZoomOutOptions zo;
+  zo.step = o.zoomout_step;
+  zo.num_samples = o.zoomout_samples;
+  zo.num_threads = o.num_threads;
+  return zo;
+}
+
+}  // namespace
+
+namespace internal {
+
+// Orientation-reversing terms ||C O_f + O_f C||^2 for a few symmetric
+// functions f (AGD, some HKS scales and WKS energies), on the leading block.
+std::vector<Eigen::MatrixXd> OrientationOperators(const PreparedShape& ctx,
+                                                  const DetectOptions& o) {
+  std::vector<Eigen::MatrixXd> ops;
+  if (!(o.orientation_weight > 0)) return ops;
+  const int k = ctx.basis.k();
+  const int ko = std::min(k, std::max(2, o.orientation_k));
+  std::vector<Eigen::VectorXd> fs;
+  fs.push_back(ctx.agd.agd);
+  for (double q : {0.15, 0.5, 0.85}) {
+    fs.push_back(ctx.hks.col(
+        std::min<Eigen::Index>(ctx.hks.cols() - 1, static_cast<Eigen::Index>(q * ctx.hks.cols()))));
+    fs.push_back(ctx.wks.col(
+        std::min<Eigen::Index>(ctx.wks.cols() - 1, static_cast<Eigen::Index>(q * ctx.wks.cols()))));
+  }
+  for (const auto& f : fs) {
+    Eigen::MatrixXd O = Eigen::MatrixXd::Zero(k, k);
+    O.topLeftCorner(ko, ko) = OrientationOperator(ctx.V, ctx.F, f, ctx.basis, ko);
+    ops.push_back(std::move(O));
+  }
+  return ops;
+}
+
+// The HKS and WKS preservation columns (step 1.3).
+ConstraintColumns DescriptorColumns(const PreparedShape& ctx) {
+  ConstraintColumns c = DescriptorConstraints(ctx.basis, ctx.hks);
+  c.Append(DescriptorConstraints(ctx.basis, ctx.wks));
+  return c;
+}
+
+// Eq. 6 with every built-in term; `regions` and `voted` may be empty.
+FunctionalMapProblem SymmetryProblem(const PreparedShape& ctx, const DetectOptions& o,
+                                     const ConstraintColumns& descriptors,
+                                     const ConstraintColumns& regions,
+                                     const std::vector<Eigen::MatrixXd>& orientation,
+                                     const ConstraintColumns* voted) {
+  FunctionalMapProblem problem(ctx.basis.k());
+  for (size_t i = 0; i < orientation.size(); ++i)
+    problem.AddOperatorCommutativity("orientation_" + std::to_string(i), orientation[i],
+                                     -orientation[i], o.orientation_weight);
+  problem.AddDescriptorTerm("descriptors", descriptors.A, descriptors.B, o.descriptor_weight);
+  if (regions.size() > 0) problem.AddRegionTerm("regions", regions.A, regions.B, o.region_weight);
+  // The commutativity term scaled so that lambda is relative to the descriptor
+  // columns' unit norms: eigenvalues divided by the largest one.
+  problem.AddLaplacianCommutativity(
+      "laplacian", ctx.basis.eigenvalues / ctx.basis.eigenvalues.maxCoeff(), o.lambda);
+  if (voted != nullptr && voted->size() > 0)
+    problem.AddRegionTerm("voted_regions", voted->A, voted->B, o.voted_region_weight);
+  return problem;
+}
+
+}  // namespace internal
+
+// What every stage shares, independent of the options of steps 1.2 on.
+struct SymmetryDetector::Shared {
+  ConstraintColumns descriptors;
+  std::vector<Eigen::MatrixXd> orientation;
+  InvariantSet set;          // 1.1
+  Eigen::MatrixXd fields;    // #V x n: heat-method distance from each point of set.points
+  Eigen::MatrixXd G;         // n x n, symmetrised, / D
+  Eigen::VectorXd agd;       // n
+  Eigen::MatrixXd hks, wks;  // n x 10, n x 100
+  double eps_sdf = 0;
+  SharedTimes times;
+};
+
+SymmetryDetector::SymmetryDetector(const PreparedShape* shape, DetectOptions options,
+                                   std::shared_ptr<const Shared> shared)
+    : shape_(shape), options_(std::move(options)), shared_(std::move(shared)) {}
+
+SymmetryDetector::SymmetryDetector(const PreparedShape& ctx, const DetectOptions& o)
+    : shape_(&ctx), options_(o) {
+  CheckDetectOptions(o);
+  options_.solver.basis = &ctx.basis;
+  auto sw = std::make_shared<Shared>();
+  const double D = ctx.max_geodesic_distance;
+  auto t = Clock::now();
+  sw->descriptors = internal::DescriptorColumns(ctx);
+  sw->orientation = internal::OrientationOperators(ctx, o);
+  sw->times.terms = Seconds(t);
+  t = Clock::now();
+  sw->set = pcofm::ExtractInvariantSet(ctx.V, ctx.F, ctx.agd.agd, D, o.invariant_set);
+  sw->times.invariant_set = Seconds(t);
+  t = Clock::now();
+  const std::vector<int>& pts = sw->set.points;
+  const int np = static_cast<int>(pts.size());
+  sw->fields = ctx.heat->DistanceMatrix(pts);
+  sw->G.resize(np, np);
+  for (int i = 0; i < np; ++i)
+    for (int j = 0; j < np; ++j)
+      sw->G(i, j) = 0.5 * (sw->fields(pts[j], i) + sw->fields(pts[i], j)) / D;
+  sw->agd.resize(np);
+  sw->hks.resize(np, ctx.hks.cols());
+  sw->wks.resize(np, ctx.wks.cols());
+  for (int i = 0; i < np; ++i) {
+    sw->agd(i) = ctx.agd.agd(pts[i]);
+    sw->hks.row(i) = ctx.hks.row(pts[i]);
+    sw->wks.row(i) = ctx.wks.row(pts[i]);
+  }
+  sw->times.fields = Seconds(t);
+  t = Clock::now();
+  sw->eps_sdf = SdfThreshold(ctx.sdf, o.sdf_threshold);
+  sw->times.terms += Seconds(t);
+  shared_ = std::move(sw);
+}
+
+SymmetryDetector SymmetryDetector::WithOptions(const DetectOptions& options) const {
+  CheckDetectOptions(options);
+  DetectOptions o = options;
+  o.invariant_set = options_.invariant_set;
+  o.orientation_weight = options_.orientation_weight;
+  o.orientation_k = options_.orientation_k;
+  o.sdf_threshold = options_.sdf_threshold;
+  o.solver.basis = &shape_->basis;
+  return SymmetryDetector(shape_, std::move(o), shared_);
+}
+
+const InvariantSet& SymmetryDetector::invariant_set() const { return shared_->set; }
+const SymmetryDetector::SharedTimes& SymmetryDetector::shared_times() const {
+  return shared_->times;
+}
+double SymmetryDetector::eps_sdf() const { return shared_->eps_sdf; }
+
+SymmetricPairs SymmetryDetector::EstablishPairs() const {
+  const Shared& sw = *shared_;
+  return pcofm::EstablishPairs(sw.set.points, sw.G, sw.agd, sw.hks, sw.wks, options_.pairs);
+}
+
+SymmetricPairs SymmetryDetector::PairsOf(const SymmetricPairs& P1,
+                                         const std::vector<int>& involution) const {
+  return PairsOfInvolution(shared_->set.points, involution, shared_->G,
+                           P1.thresholds.max_distortion, P1.wks_difference, options_.pairs);
+}
+
+std::vector<std::vector<int>> SymmetryDetector::CandidateInvolutions(
+    const SymmetricPairs& P1) const {
+  std::vector<std::vector<int>> involutions;
+  if (!P1.pairs.empty()) involutions.push_back(P1.involution);
+  const size_t wanted = static_cast<size_t>(std::max(1, options_.num_hypotheses));
+  for (const auto& s : P1.best_involutions) {
+    if (involutions.size() >= wanted) break;
+    if (std::find(involutions.begin(), involutions.end(), s.image) == involutions.end())
+      involutions.push_back(s.image);
+  }
+  return involutions;
+}
+
+InitialConstraints SymmetryDetector::BuildConstraints(const SymmetricPairs& P) const {
+  const PreparedShape& ctx = *shape_;
+  const DetectOptions& o = options_;
+  const int n = static_cast<int>(ctx.V.rows());
+  const double D = ctx.max_geodesic_distance;
+  const std::vector<int>& pts = shared_->set.points;
+  // The distance field of every vertex a disk grows around: the invariant set's are
+  // shared; a caller's pairs may name other vertices, whose fields are computed here.
+  std::vector<int> missing;
+  auto need = [&](int v) {
+    if (v < 0 || v >= n)
+      throw Error("pairs", "vertex " + std::to_string(v) + " is outside the shape's " +
+                               std::to_string(n) + " vertices");
+    if (std::find(pts.begin(), pts.end(), v) == pts.end() &&
+        std::find(missing.begin(), missing.end(), v) == missing.end())
+      missing.push_back(v);
+  };
+  for (const auto& [a, b] : P.pairs) need(a), need(b);
+  for (int v : P.stationary) need(v);
+  const Eigen::MatrixXd extra =
+      missing.empty() ? Eigen::MatrixXd() : ctx.heat->DistanceMatrix(missing);
+  auto field = [&](int v) {
+    const auto it = std::find(pts.begin(), pts.end(), v);
+    if (it != pts.end()) return Eigen::VectorXd(shared_->fields.col(it - pts.begin()));
+    return Eigen::VectorXd(
+        extra.col(std::find(missing.begin(), missing.end(), v) - missing.begin()));
+  };
+  InitialConstraints c;
+  c.pairs = P.pairs;
+  c.stationary = P.stationary;
+  const double eps_sdf = shared_->eps_sdf;
+  for (const auto& [a, b] : c.pairs)
+    c.regions.push_back(GrowRegionPair(a, b, field(a), field(b), ctx.sdf, eps_sdf, D, o.regions));
+  for (int v : c.stationary) {
+    const Eigen::VectorXd d = field(v);
+    c.regions.push_back(GrowRegionPair(v, v, d, d, ctx.sdf, eps_sdf, D, o.regions));
+  }
+  c.columns = RegionalConstraints(ctx.basis, c.regions, o.num_strips);
+  return c;
+}
+
+FunctionalMapProblem SymmetryDetector::MakeProblem(const InitialConstraints& c,
+                                                   const VotedConstraints* voted) const {
+  return internal::SymmetryProblem(*shape_, options_, shared_->descriptors, c.columns,
+                                   shared_->orientation, voted ? &voted->columns : nullptr);
+}
+
+SolveRecord SymmetryDetector::OptimizeC1(const InitialConstraints& c) const {
+  SolveRecord record;
+  record.name = "c1";
+  record.problem = std::make_shared<const FunctionalMapProblem>(MakeProblem(c));
+  record.result = OptimizeMap(*record.problem, options_.solver);
+  return record;
+}
+
+double SymmetryDetector::ScoreHypothesis(const InitialConstraints& c, SolveRecord* record) const {
+  const PreparedShape& ctx = *shape_;
+  const int kh = std::min(ctx.basis.k(), std::max(2, options_.hypothesis_k));
+  SolveRecord r;
+  r.name = "hypothesis";
+  r.problem = std::make_shared<const FunctionalMapProblem>(MakeProblem(c).Truncated(kh));
+  r.result = OptimizeMap(*r.problem, options_.solver);
+  const double score =
+      SourceDistortion(ctx.agd, MapSources(r.result.C, ctx.basis.eigenvectors, ctx.agd.sources),
+                       ctx.max_geodesic_distance);
+  if (record) *record = std::move(r);
+  return score;
+}
+
+std::vector<ElectorGroup> SymmetryDetector::SelectElectors(const Eigen::MatrixXd& C1,
+                                                           const InitialConstraints& c) const {
+  return pcofm::SelectElectors(C1, shape_->basis, c.regions, options_.electors);
+}
+
+VotedConstraints SymmetryDetector::ElectorsVoting(const std::vector<ElectorGroup>& electors,
+                                                  const InitialConstraints& c) const {
+  const PreparedShape& ctx = *shape_;
+  const DetectOptions& o = options_;
+  const double D = ctx.max_geodesic_distance;
+  std::vector<bool> excluded(static_cast<size_t>(ctx.V.rows()), false);
+  for (const auto& r : c.regions) {
+    for (int v : r.source.vertices) excluded[v] = true;
+    for (int v : r.target.vertices) excluded[v] = true;
+  }
+  const std::vector<int> cand = VotingCandidates(ctx.V, ctx.F, ctx.wks, excluded, D, o.candidates);
+  const Eigen::MatrixXd dc = ctx.heat->DistanceMatrix(cand);
+  std::vector<Eigen::VectorXd> fields(cand.size());
+  for (size_t i = 0; i < cand.size(); ++i) fields[i] = dc.col(static_cast<Eigen::Index>(i));
+  VotedConstraints voted;
+  voted.pairs = pcofm::ElectorsVoting(
+      cand, [&](int i) -> const Eigen::VectorXd& { return fields[i]; }, electors, ctx.wks, D,
+      o.voting);
+  auto field_of = [&](int v) -> const Eigen::VectorXd& {
+    return fields[std::find(cand.begin(), cand.end(), v) - cand.begin()];
+  };
+  std::vector<RegionPair> disks;
+  for (const auto& p : voted.pairs)
+    disks.push_back(FixedRegionPair(p.source, p.target, field_of(p.source), field_of(p.target),
+                                    o.voted_disk_radius * D));
+  voted.columns = RegionalConstraints(ctx.basis, disks, o.voted_disk_strips);
+  return voted;
+}
+
+SolveRecord SymmetryDetector::OptimizeC2(const InitialConstraints& c, const VotedConstraints& voted,
+                                         const Eigen::MatrixXd& C1) const {
+  SolveRecord record;
+  record.name = "c2";
+  record.problem = std::make_shared<const FunctionalMapProblem>(MakeProblem(c, &voted));
+  record.start = C1;
+  record.result = OptimizeMap(*record.problem, options_.solver, C1);
+  return record;
+}
+
+// The sign pattern s of the first m non-constant eigenfunctions (C0 = diag(1, s))
+// whose induced map, refined by a small ZoomOut on the AGD sources, is the least
+// distorted non-trivial involution; then SampledZoomOut to basis.k.
+Eigen::MatrixXd SymmetryDetector::FallbackStart(double* best_score) const {
+  const PreparedShape& ctx = *shape_;
+  const int m_patterns = 8, k_end = 20;
+  const std::vector<int>& S = ctx.agd.sources;
+  const int ns = static_cast<int>(S.size());
+  const int kmax = std::min({k_end, ctx.basis.k(), ns});
+  Eigen::MatrixXd phiS(ns, kmax);
+  for (int i = 0; i < ns; ++i) phiS.row(i) = ctx.basis.eigenvectors.row(S[i]).leftCols(kmax);
+  const int m = std::min(m_patterns, kmax - 1);
+  Eigen::MatrixXd best;
+  *best_score = std::numeric_limits<double>::infinity();
+  for (int pattern = 1; pattern < (1 << m); ++pattern) {
+    Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m + 1, m + 1);
+    for (int j = 0; j < m; ++j)
+      if (pattern & (1 << j)) C(j + 1, j + 1) = -1;
+    std::vector<int> image;
+    for (int k = m + 1; k <= kmax; ++k) {
+      const Eigen::MatrixXd q = phiS.leftCols(C.rows()) * C.transpose();
+      image = NearestRows(phiS.leftCols(C.rows()), q);  // indices into S
+      if (k == kmax) break;
+      // C = argmin ||Phi_S[:, :k] C^T - Phi_S[T(S), :k]||: least squares, then orthogonal.
+      Eigen::MatrixXd target(ns, k);
+      for (int i = 0; i < ns; ++i) target.row(i) = phiS.row(image[i]).leftCols(k);
+      const Eigen::MatrixXd Ct = phiS.leftCols(k).colPivHouseholderQr().solve(target);
+      C = ProjectToOrthogonal(Ct.transpose());
+    }
+    std::vector<int> verts(ns);
+    for (int i = 0; i < ns; ++i) verts[i] = S[image[i]];
+    if (SourceDisplacement(ctx.agd, verts, ctx.max_geodesic_distance) < 0.05)
+      continue;  // ~ the identity
+    const double score = SourceDistortion(ctx.agd, verts, ctx.max_geodesic_distance);
+    if (score < *best_score) {
+      *best_score = score;
+      best = C;
+    }
+  }
+  if (best.size() == 0) return best;
+  const int k = ctx.basis.k();
+  return SampledZoomOut(
+      best, ctx.basis,
+      std::min(k, std::max(options_.zoomout_start_k, static_cast<int>(best.rows()))),
+      ZoomOutOptionsOf(options_));
+}
+
+Eigen::MatrixXd SymmetryDetector::RefineZoomOut(const Eigen::MatrixXd& C) const {
+  const int k = shape_->basis.k();
+  if (!options_.refine_zoomout || options_.zoomout_start_k >= k) return C;
+  const int k0 = std::min<int>(options_.zoomout_start_k, static_cast<int>(C.rows()));
+  return SampledZoomOut(C.topLeftCorner(k0, k0), shape_->basis, k, ZoomOutOptionsOf(options_));
+}
+
+std::vector<int> SymmetryDetector::ConvertMap(const Eigen::MatrixXd& C,
+                                              const std::vector<RegionPair>& regions) const {
+  ConvertMapOptions co;
+  co.restrict_to_parts = options_.restrict_to_parts;
+  co.num_threads = options_.num_threads;
+  return pcofm::ConvertMap(C, shape_->basis, shape_->F, regions, co);
+}
+
+MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
+  const PreparedShape& ctx = *shape_;
+  if (static_cast<Eigen::Index>(T.size()) != ctx.V.rows())
+    throw Error("map", "has " + std::to_string(T.size()) + " entries, the shape " +
+                           std::to_string(ctx.V.rows()) + " vertices");
+  return VerifyMap(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T);
+}
+
+FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& ctx,
+                                          const std::vector<RegionPair>& regions,
+                                          const DetectOptions& o) {
+  return internal::SymmetryProblem(ctx, o, internal::DescriptorColumns(ctx),
+                                   RegionalConstraints(ctx.basis, regions, o.num_strips),
+                                   internal::OrientationOperators(ctx, o), nullptr);
+}
+
+}  // namespace pcofm

@@ -1,0 +1,370 @@
+#include "pcofm/symmetry/pipeline.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
+
+#include "pcofm/error.h"
+#include "pcofm/fmap/convert_map.h"
+#include "pcofm/fmap/functional_map.h"
+#include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/geometry/geodesics.h"
+#include "pcofm/geometry/laplacian.h"
+#include "pcofm/geometry/orientation.h"
+#include "pcofm/parallel.h"
+#include "pcofm/symmetry/detector.h"
+#include "pcofm/symmetry/map_verification.h"
+#include "pcofm/symmetry/options.h"
+
+namespace pcofm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Records stage times and reports them as they end.
+class StageClock {
+ public:
+  StageClock(std::vector<StageTime>* out, const std::function<void(const std::string&, double)>* cb)
+      : out_(out), cb_(cb) {}
+  void Start() { start_ = Clock::now(); }
+  void End(const std::string& name) { Add(name, Seconds(start_)); }
+  void Add(const std::string& name, double seconds) {
+    out_->push_back({name, seconds});
+    if (*cb_) (*cb_)(name, seconds);
+    start_ = Clock::now();
+  }
+
+ private:
+  std::vector<StageTime>* out_;
+  const std::function<void(const std::string&, double)>* cb_;
+  Clock::time_point start_ = Clock::now();
+};
+
+}  // namespace
+
+PreparedShape::PreparedShape() = default;
+PreparedShape::~PreparedShape() = default;
+PreparedShape::PreparedShape(PreparedShape&&) noexcept = default;
+PreparedShape& PreparedShape::operator=(PreparedShape&&) noexcept = default;
+
+PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
+  CheckDetectOptions(o);
+  const ScopedThreads threads(o.num_threads);
+  PreparedShape ctx;
+  StageClock clock(&ctx.timings, &o.progress);
+
+  // --- prepare: clean, unit area.
+  clock.Start();
+  ctx.input_vertices = mesh.num_vertices();
+  ctx.cleaned = CleanMesh(mesh, "mesh", o.clean);
+  // Kept only when clean-up dropped vertices: MapSeparateParts needs their positions.
+  if (std::find(ctx.cleaned.old_to_new.begin(), ctx.cleaned.old_to_new.end(), -1) !=
+      ctx.cleaned.old_to_new.end())
+    ctx.input_V = mesh.V;
+  ctx.F = ctx.cleaned.mesh.F;
+  const Eigen::RowVector3d centroid = ctx.cleaned.mesh.V.colwise().mean();
+  const double area = SurfaceArea(ctx.cleaned.mesh.V, ctx.F);
+  if (!(area > 0)) throw Error("mesh", "has zero surface area");
+  ctx.scale = 1.0 / std::sqrt(area);
+  ctx.V = (ctx.cleaned.mesh.V.rowwise() - centroid) * ctx.scale;
+  const int n = static_cast<int>(ctx.V.rows());
+  if (o.basis.k + 1 >= n)
+    throw Error("mesh", "too small: " + std::to_string(n) + " vertices, basis.k " +
+                            std::to_string(o.basis.k) + " needs at least " +
+                            std::to_string(o.basis.k + 2));
+  clock.End("prepare");
+
+  // --- basis + HKS/WKS as one task; AGD, the heat solver and SDF beside it. Each
+  // task keeps its own error, so the basis's is reported first whatever the timing.
+  double t_agd = 0, t_sdf = 0, t_heat = 0, t_basis = 0, t_desc = 0;
+  std::exception_ptr errors[2];
+  ParallelFor(
+      2,
+      [&](int task) {
+        try {
+          auto t = Clock::now();
+          if (task == 0) {
+            ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
+            t_basis = Seconds(t);
+            t = Clock::now();
+            ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
+            ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
+            t_desc = Seconds(t);
+            return;
+          }
+          ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd);
+          t_agd = Seconds(t);
+          t = Clock::now();
+          ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
+          t_heat = Seconds(t);
+          t = Clock::now();
+          ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf);
+          t_sdf = Seconds(t);
+        } catch (...) {
+          errors[task] = std::current_exception();
+        }
+      },
+      o.num_threads > 1 ? 2 : 1);
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  clock.Add("basis", t_basis);
+  clock.Add("hks_wks", t_desc);
+  clock.Add("agd", t_agd);
+  clock.Add("heat_factorization", t_heat);
+  clock.Add("sdf", t_sdf);
+  ctx.max_geodesic_distance = ctx.agd.max_geodesic_distance;
+  if (!(ctx.max_geodesic_distance > 0)) throw Error("mesh", "has no extent");
+  return ctx;
+}
+
+SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
+  const auto t = Clock::now();
+  PreparedShape shape = PrepareShape(mesh, o);
+  SymmetryResult r = DetectSymmetry(shape, o);
+  r.timings.insert(r.timings.begin(), shape.timings.begin(), shape.timings.end());
+  for (auto& s : r.timings)
+    if (s.name == "total") s.seconds = Seconds(t);
+  return r;
+}
+
+namespace {
+
+// Algorithm 1 from step 1.3 on, for the hypotheses given (pair sets in the prepared
+// numbering, best first); P1 is the report's step 1.2. The script of detector.h with
+// the hypotheses, the fallback and the verification; the result is in the input
+// numbering.
+SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
+                               const std::vector<SymmetricPairs>& hypotheses,
+                               double pairs_seconds) {
+  const PreparedShape& ctx = d.shape();
+  const DetectOptions& o = d.options();
+  SymmetryResult result;
+  StageClock clock(&result.timings, &o.progress);
+  const auto t_total = Clock::now();
+  result.repairs = ctx.cleaned.repairs;
+  result.num_vertices = static_cast<int>(ctx.V.rows());
+  result.num_faces = static_cast<int>(ctx.F.rows());
+  result.max_geodesic_distance = ctx.max_geodesic_distance / ctx.scale;
+  result.eps_sdf = d.eps_sdf();
+  result.invariant_set = d.invariant_set();
+  clock.Add("shared_terms", d.shared_times().terms);
+  clock.Add("extract_invariant_set", d.shared_times().invariant_set);
+  clock.Add("establish_pairs", d.shared_times().fields + pairs_seconds);
+
+  // --- 1.3 BuildConstraints per hypothesis.
+  clock.Start();
+  std::vector<InitialConstraints> constraints;
+  for (const SymmetricPairs& h : hypotheses)
+    if (static_cast<int>(h.pairs.size()) >= o.min_pairs)
+      constraints.push_back(d.BuildConstraints(h));
+  clock.End("build_constraints");
+
+  // Several hypotheses: each is solved on the leading block of the basis (cheap) and
+  // scored by the distortion of the map it induces on the AGD sources; the winner
+  // alone is solved at full size.
+  if (constraints.size() > 1) {
+    std::vector<double> scores;
+    for (const auto& c : constraints) {
+      SolveRecord record;
+      scores.push_back(d.ScoreHypothesis(c, &record));
+      record.name = "hypothesis_" + std::to_string(result.solves.size());
+      result.solves.push_back(std::move(record));
+    }
+    result.hypothesis_scores = scores;
+    result.hypothesis =
+        static_cast<int>(std::min_element(scores.begin(), scores.end()) - scores.begin());
+    clock.End("score_hypotheses");
+  }
+
+  Eigen::MatrixXd C2;
+  std::vector<RegionPair> reliable;
+  if (!constraints.empty()) {
+    // --- 1.4 C1, 1.5 SelectElectors, 2.1-2.2 ElectorsVoting, 2.3 C2.
+    const InitialConstraints& c = constraints[static_cast<size_t>(result.hypothesis)];
+    result.path = "pairs";
+    SolveRecord c1 = d.OptimizeC1(c);
+    result.C1 = c1.result.C;
+    result.solves.push_back(std::move(c1));
+    clock.End("optimize_c1");
+    reliable = c.regions;
+    P1.pairs = c.pairs;
+    P1.stationary = c.stationary;
+    VotedConstraints voted;
+    if (o.use_voting) {
+      result.electors = d.SelectElectors(result.C1, c);
+      clock.End("select_electors");
+      voted = d.ElectorsVoting(result.electors, c);
+      result.voted_pairs = voted.pairs;
+      clock.End("electors_voting");
+    }
+    SolveRecord c2 = d.OptimizeC2(c, voted, result.C1);
+    C2 = c2.result.C;
+    result.objective = c2.result.objective;
+    result.orthogonality_error = c2.result.orthogonality_error;
+    result.solves.push_back(std::move(c2));
+    clock.End("optimize_c2");
+  } else if (o.use_fallback) {
+    // --- fallback: no symmetric pair in the invariant set.
+    result.path = "fallback";
+    double score = 0;
+    C2 = d.FallbackStart(&score);
+    result.hypothesis_scores.push_back(score);
+    if (C2.size() == 0) throw Error("mesh", "no non-trivial symmetry candidate found");
+    result.C1 = C2;
+    clock.End("fallback_start");
+  } else {
+    throw Error("mesh", "the invariant set holds no symmetric pair and the fallback is disabled");
+  }
+
+  // --- refine: ZoomOut from the leading block of C2 up to k.
+  if (o.refine_zoomout && o.zoomout_start_k < ctx.basis.k()) {
+    C2 = d.RefineZoomOut(C2);
+    clock.End("zoomout");
+  }
+  result.C2 = C2;
+
+  // --- 3.1 ConvertMap.
+  const std::vector<int> T = d.ConvertMap(C2, reliable);
+  clock.End("convert_map");
+
+  // --- verify.
+  const MapVerification check = d.Verify(T);
+  result.involution_rate = check.involution_rate;
+  result.distortion = check.distortion;
+  result.orientation_reversal = check.orientation_reversal;
+  result.confidence = check.confidence;
+  result.reliable = check.reliable;
+  result.regions = reliable;
+  result.vertex_map = T;
+  result.pairs = std::move(P1);
+  clock.End("verify");
+
+  // --- back to the input numbering (and the pieces clean-up dropped).
+  const bool mapped_separate = ToInputNumbering(ctx, o, &result);
+  if (mapped_separate) clock.End("separate_parts");
+  result.timings.push_back({"total", Seconds(t_total)});
+  return result;
+}
+
+// The paper's union first, then the best other involutions (num_hypotheses).
+std::vector<SymmetricPairs> Hypotheses(const SymmetryDetector& d, const SymmetricPairs& P1) {
+  std::vector<SymmetricPairs> out;
+  for (const auto& inv : d.CandidateInvolutions(P1)) out.push_back(d.PairsOf(P1, inv));
+  return out;
+}
+
+SymmetryResult DetectOnce(const SymmetryDetector& d) {
+  const auto t = Clock::now();
+  SymmetricPairs P1 = d.EstablishPairs();
+  const double pairs_seconds = Seconds(t);
+  const std::vector<SymmetricPairs> hypotheses = Hypotheses(d, P1);
+  return DetectFromPairs(d, std::move(P1), hypotheses, pairs_seconds);
+}
+
+}  // namespace
+
+bool ToInputNumbering(const PreparedShape& ctx, const DetectOptions& o, SymmetryResult* result) {
+  const CleanedMesh& cleaned = ctx.cleaned;
+  const int n_in = ctx.input_vertices;
+  const std::vector<int> T = std::move(result->vertex_map);
+  result->vertex_map.assign(static_cast<size_t>(n_in), 0);
+  std::vector<bool> body(static_cast<size_t>(n_in));
+  bool any_dropped = false;
+  for (int v = 0; v < n_in; ++v) {
+    const int c = cleaned.old_to_new[v];
+    body[static_cast<size_t>(v)] = c >= 0;
+    any_dropped = any_dropped || c < 0;
+    result->vertex_map[v] = c < 0 ? v : cleaned.new_to_old[T[c]];
+  }
+  bool separate = false;
+  if (o.separate_parts.enabled && any_dropped && ctx.input_V.rows() == n_in) {
+    // eps of the body in input units (V has unit area, V = (V_in - c) * scale).
+    const double eps_in = 1.0 / (std::sqrt(20.0 * M_PI) * ctx.scale);
+    // A split non-manifold vertex maps through its first copy; its other copies'
+    // images are the same input vertex, so the body map stays in the body.
+    SeparatePartsResult sp =
+        MapSeparateParts(ctx.input_V, result->vertex_map, body, eps_in, o.separate_parts);
+    result->vertex_map = std::move(sp.map);
+    result->separate_vertices = sp.vertices;
+    result->separate_clusters = sp.clusters;
+    separate = true;
+  }
+  auto to_input = [&](int v) { return cleaned.new_to_old[v]; };
+  InvariantSet& vset = result->invariant_set;
+  for (int& v : vset.points) v = to_input(v);
+  for (int& v : vset.samples) v = to_input(v);
+  for (auto& path : vset.paths)
+    for (int& v : path) v = to_input(v);
+  for (auto& [a, b] : result->pairs.pairs) a = to_input(a), b = to_input(b);
+  for (int& v : result->pairs.stationary) v = to_input(v);
+  for (auto& g : result->electors) {
+    g.source = to_input(g.source);
+    g.target = to_input(g.target);
+    for (auto& [a, b] : g.electors) a = to_input(a), b = to_input(b);
+  }
+  for (auto& p : result->voted_pairs) p.source = to_input(p.source), p.target = to_input(p.target);
+  // The regions stay in the prepared numbering (they are functions on its basis:
+  // BuildSymmetryProblem); their labels per input vertex are for display.
+  result->region_of_vertex.assign(static_cast<size_t>(n_in), -1);
+  for (size_t p = 0; p < result->regions.size(); ++p)
+    for (const Region* side : {&result->regions[p].source, &result->regions[p].target})
+      for (int v : side->vertices) {
+        int& label = result->region_of_vertex[static_cast<size_t>(to_input(v))];
+        if (label < 0) label = static_cast<int>(p);
+      }
+  return separate;
+}
+
+SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
+  const auto t_total = Clock::now();
+  const ScopedThreads threads(o.num_threads);
+  const SymmetryDetector d(ctx, o);
+  SymmetryResult first = DetectOnce(d);
+  if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
+      o.pairs.selection != PairSelection::kLargestInvolution)
+    return first;
+  // The map failed its own check. The usual cause is a D_iso bound that rejected the
+  // full reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run
+  // again from step 1.2 with the bound relaxed and keep the more confident map.
+  DetectOptions relaxed = o;
+  relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
+  relaxed.progress = nullptr;
+  const auto t_retry = Clock::now();
+  SymmetryResult second = DetectOnce(d.WithOptions(relaxed));
+  const double retry_seconds = Seconds(t_retry);
+  if (o.progress) o.progress("retry", retry_seconds);
+  const bool keep_second = second.confidence > first.confidence;
+  SymmetryResult kept = keep_second ? std::move(second) : std::move(first);
+  if (keep_second) kept.timings = first.timings;
+  kept.timings.erase(std::remove_if(kept.timings.begin(), kept.timings.end(),
+                                    [](const StageTime& t) { return t.name == "total"; }),
+                     kept.timings.end());
+  kept.timings.push_back({"retry", retry_seconds});
+  kept.timings.push_back({"total", Seconds(t_total)});
+  kept.retried = true;
+  kept.retry_kept = keep_second;
+  return kept;
+}
+
+SymmetryResult DetectSymmetry(const PreparedShape& ctx, const SymmetricPairs& P1,
+                              const DetectOptions& o) {
+  const ScopedThreads threads(o.num_threads);
+  const SymmetryDetector d(ctx, o);
+  SymmetricPairs given;
+  given.pairs = P1.pairs;
+  given.stationary = P1.stationary;
+  return DetectFromPairs(d, given, {given}, 0.0);
+}
+
+}  // namespace pcofm
