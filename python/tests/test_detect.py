@@ -94,3 +94,18 @@ def test_options_helpers():
     d = pcofm.default_options({"voting": {"asym_factor": 0.05}}, **{"basis.k": 7}, lambda_=0.01)
     assert d["voting"]["asym_factor"] == 0.05 and d["basis"]["k"] == 7 and d["lambda"] == 0.01
     assert pcofm.default_options()["basis"]["k"] == 100
+
+
+def test_paper_options_are_the_papers_and_round_trip():
+    paper = pcofm.paper_options()
+    assert paper["pairs"]["selection"] == "union"
+    assert paper["orientation_weight"] == 0
+    assert paper["refine_zoomout"] is False
+    assert paper["basis"]["k"] == 100
+    # Every option, and accepted back as options: the same set comes out.
+    assert pcofm.default_options(paper) == paper
+    assert pcofm.default_options()["pairs"]["selection"] == "largest"
+    ranges = {o["name"]: o["range"] for o in pcofm.list_options()}
+    assert ranges["voting.vote_fraction"] == "in [0, 1]"
+    with pytest.raises(pcofm.Error, match="voting.vote_fraction"):
+        pcofm.default_options({"voting": {"vote_fraction": 2}})
