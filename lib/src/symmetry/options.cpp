@@ -219,11 +219,14 @@ void ApplyJson(const json& j, const std::string& prefix, std::vector<Field>& fie
 // YAML (yaml-cpp): nested maps, block or flow style ({k: 60}); scalars are set as text.
 void ApplyYaml(const YAML::Node& node, const std::string& prefix, std::vector<Field>& fields) {
   if (!node.IsMap()) throw Error(prefix.empty() ? "options" : prefix, "expected a map");
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    if (!it->first.IsScalar()) throw Error(prefix.empty() ? "options" : prefix, "non-text key");
-    const std::string key = it->first.Scalar();
+  for (const auto& entry : node) {
+    // Copies: yaml-cpp's iterator values are temporaries (ASan: stack-use-after-scope
+    // through a reference to entry.second).
+    const YAML::Node key_node = entry.first;
+    const YAML::Node v = entry.second;
+    if (!key_node.IsScalar()) throw Error(prefix.empty() ? "options" : prefix, "non-text key");
+    const std::string key = key_node.Scalar();
     const std::string name = prefix.empty() ? key : prefix + "." + key;
-    const YAML::Node& v = it->second;
     if (v.IsMap()) {
       ApplyYaml(v, name, fields);
     } else if (v.IsScalar()) {
