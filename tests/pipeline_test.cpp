@@ -7,6 +7,7 @@
 
 #include "pcofm/fmap/convert_map.h"
 #include "pcofm/fmap/pointwise_map.h"
+#include "pcofm/fmap/zoomout.h"
 #include "pcofm/geometry/geodesics.h"
 #include "pcofm/geometry/orientation.h"
 #include "pcofm/symmetry/pipeline.h"

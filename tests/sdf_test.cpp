@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "pcofm/error.h"
+#include "pcofm/mesh/mesh_validation.h"
 #include "pcofm/tools/shapes.h"
 #include "support/test_shapes.h"
 
@@ -84,6 +86,41 @@ TEST(ShapeDiameterFunction, InvariantToScaleTranslationAndOrientation) {
   for (int t = 0; t < moved.num_faces(); ++t) std::swap(moved.F(t, 1), moved.F(t, 2));
   const Eigen::VectorXd a = ShapeDiameterFunction(m.V, m.F);
   EXPECT_LT((a - ShapeDiameterFunction(moved.V, moved.F)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ShapeDiameterFunction, OpenMeshesAreTurnedOutwardsToo) {
+  // The club with its thin end cut open: an open surface, which no closed-volume rule
+  // orients. Its faces all turned, or every other one, are repaired to the same
+  // orientation (outward about the centroid), so the SDF does not change.
+  Mesh cut = Club();
+  std::vector<int> keep;
+  for (int t = 0; t < cut.num_faces(); ++t) {
+    bool far = true;
+    for (int c = 0; c < 3; ++c) far = far && cut.V(cut.F(t, c), 0) > 2.4;
+    if (!far) keep.push_back(t);
+  }
+  ASSERT_LT(static_cast<int>(keep.size()), cut.num_faces());
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = cut.F.row(keep[i]);
+  cut.F = F;
+  const Mesh open = CleanMesh(cut, "cut").mesh;  // drops the vertices of the cap
+  Mesh all = open, every_other = open;
+  for (int t = 0; t < open.num_faces(); ++t) {
+    std::swap(all.F(t, 1), all.F(t, 2));
+    if (t % 2 == 1) std::swap(every_other.F(t, 1), every_other.F(t, 2));
+  }
+  const Eigen::VectorXd a = ShapeDiameterFunction(open.V, open.F);
+  EXPECT_LT((a - ShapeDiameterFunction(all.V, all.F)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a - ShapeDiameterFunction(every_other.V, every_other.F)).cwiseAbs().maxCoeff(), 1e-9);
+  // Outward normals matter: the open club is still thick at x < 0 and thin at x > 0.
+  double thick = 0, thin = 0;
+  int n_thick = 0, n_thin = 0;
+  for (int v = 0; v < open.num_vertices(); ++v) {
+    if (open.V(v, 0) < -1.5) thick += a(v), ++n_thick;
+    if (open.V(v, 0) > 1.5) thin += a(v), ++n_thin;
+  }
+  ASSERT_GT(n_thin, 10);
+  EXPECT_GT(thick / n_thick, 2.0 * thin / n_thin);
 }
 
 TEST(ShapeDiameterFunction, NearlyInvariantToRotation) {

@@ -2,14 +2,10 @@
 
 #include <algorithm>
 #include <numeric>
-#include <random>
-
-#include <Eigen/QR>
 
 #include "fmap/spectral_search.h"
 #include "pcofm/error.h"
 #include "pcofm/fmap/pointwise_map.h"
-#include "pcofm/fmap/solvers.h"
 
 namespace pcofm {
 
@@ -63,50 +59,6 @@ std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
     run(left, all);
   }
   return T;
-}
-
-Eigen::MatrixXd SampledZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basis, int k_end,
-                               const SampledZoomOutOptions& options) {
-  const int k0 = static_cast<int>(C0.rows());
-  if (C0.cols() != k0 || k0 < 1 || k_end < k0 || k_end > basis.k())
-    throw Error("zoomout", "needs 1 <= k0 <= k_end <= basis size");
-  const int n = static_cast<int>(basis.eigenvectors.rows());
-  // A deterministic sample: Fisher-Yates with mt19937 (fully specified).
-  std::vector<int> idx(n);
-  std::iota(idx.begin(), idx.end(), 0);
-  const int m = std::min(n, std::max(options.num_samples, k_end + 1));
-  std::mt19937 rng(options.seed);
-  for (int i = 0; i < m; ++i) {
-    const int j = i + static_cast<int>(rng() % static_cast<unsigned>(n - i));
-    std::swap(idx[i], idx[j]);
-  }
-  idx.resize(m);
-  std::sort(idx.begin(), idx.end());
-  Eigen::MatrixXd phiS(m, k_end);
-  for (int i = 0; i < m; ++i) phiS.row(i) = basis.eigenvectors.row(idx[i]).leftCols(k_end);
-  Eigen::MatrixXd C = C0;
-  const int step = std::max(1, options.step);
-  PointwiseMapOptions nn;
-  nn.method = NearestNeighborMethod::kBruteForce;
-  nn.num_threads = std::max(1, options.num_threads);  // queries are independent: same result
-  // One thin QR of Phi_S serves every step: the QR of its first kn columns is
-  // Q(:, 1:kn) R(1:kn, 1:kn).
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(phiS);
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(m, k_end);
-  const Eigen::MatrixXd R = qr.matrixQR().topRows(k_end).triangularView<Eigen::Upper>();
-  for (int k = k0;;) {
-    const Eigen::MatrixXd q = phiS.leftCols(k) * C.transpose();
-    const std::vector<int> T = NearestRows(phiS.leftCols(k), q, nn);
-    if (k == k_end) break;
-    const int kn = std::min(k_end, k + step);
-    Eigen::MatrixXd target(m, kn);
-    for (int i = 0; i < m; ++i) target.row(i) = phiS.row(T[i]).leftCols(kn);
-    // C^T = argmin ||Phi_S X - Phi_T(S)||: the samples stand for the surface.
-    const Eigen::MatrixXd rhs = Q.leftCols(kn).transpose() * target;
-    C = R.topLeftCorner(kn, kn).triangularView<Eigen::Upper>().solve(rhs).transpose();
-    k = kn;
-  }
-  return C;
 }
 
 }  // namespace pcofm

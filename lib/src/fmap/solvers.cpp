@@ -9,8 +9,6 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <numeric>
-#include <random>
 #include <utility>
 
 #include <ceres/gradient_problem.h>
@@ -26,6 +24,7 @@
 #include "fmap/solver_internal.h"
 #include "pcofm/error.h"
 #include "pcofm/fmap/riemannian_hessian.h"
+#include "pcofm/fmap/zoomout.h"
 
 namespace pcofm {
 namespace {
@@ -603,11 +602,10 @@ Eigen::VectorXd WeightsOrOnes(const Eigenbasis& b) {
 
 int Sign(double x) { return x < 0 ? -1 : 1; }
 
-// The vertices ICP / ZoomOut work on: all, or a fixed pseudo-random subset.
+// The vertices ICP / ZoomOut work on: all, or SampleVertices (zoomout.h).
 struct Sample {
   Eigen::MatrixXd Phi;  // |S| x k (first k eigenvectors at the sampled vertices)
   Eigen::VectorXd w;    // |S|
-  bool sampled = false;
 };
 
 Sample MakeSample(const Eigenbasis& basis, int k, int num_samples, unsigned seed) {
@@ -622,21 +620,13 @@ Sample MakeSample(const Eigenbasis& basis, int k, int num_samples, unsigned seed
     s.w = w;
     return s;
   }
-  std::vector<int> all(static_cast<size_t>(n));
-  std::iota(all.begin(), all.end(), 0);
-  std::mt19937 rng(seed);
-  for (int i = 0; i < num_samples; ++i) {  // partial Fisher-Yates
-    std::uniform_int_distribution<Eigen::Index> pick(i, n - 1);
-    std::swap(all[i], all[pick(rng)]);
-  }
-  std::sort(all.begin(), all.begin() + num_samples);
+  const std::vector<int> rows = SampleVertices(static_cast<int>(n), num_samples, seed);
   s.Phi.resize(num_samples, k);
   s.w.resize(num_samples);
   for (int i = 0; i < num_samples; ++i) {
-    s.Phi.row(i) = basis.eigenvectors.row(all[i]).head(k);
-    s.w(i) = w(all[i]);
+    s.Phi.row(i) = basis.eigenvectors.row(rows[i]).head(k);
+    s.w(i) = w(rows[i]);
   }
-  s.sampled = true;
   return s;
 }
 
@@ -897,25 +887,14 @@ Eigen::MatrixXd ZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basis, int 
                              " eigenvectors, fewer than k = " + std::to_string(k));
   if (options.step < 1) throw Error("zoomout.step", "must be >= 1");
   const Sample s = MakeSample(basis, k, options.num_samples, options.sample_seed);
-  Eigen::MatrixXd C = C0;
-  int steps = 0;
-  for (int kc = static_cast<int>(k0); kc < k;) {
-    // The preimage map S = T^{-1}: rows of Phi C against rows of Phi (pointwise_map.h);
-    // FunctionalToPointwise uses the first kc = C.rows() columns.
-    const std::vector<int> S = FunctionalToPointwise(C.transpose(), s.Phi, options.search);
-    kc = std::min(kc + options.step, k);
-    C = PointwiseToFunctional(S, s.Phi, s.w, kc);
-    if (s.sampled) {
-      // On a sample the basis is not orthonormal: least squares with the sample's own
-      // Gram matrix, C = (Phi_S^T W_S Phi_S)^{-1} Phi_S^T W_S P Phi_S.
-      const Eigen::MatrixXd Ps = s.Phi.leftCols(kc);
-      const Eigen::MatrixXd G = Ps.transpose() * s.w.asDiagonal() * Ps;
-      C = G.ldlt().solve(C);
-    }
-    ++steps;
-  }
-  if (iterations != nullptr) *iterations = steps;
-  return C;
+  // zoomout.h's loop runs on the forward map T with C^T; this solver's convention is the
+  // preimage map S with C (pointwise_map.h). For C^T the two are the same iteration.
+  ZoomOutLoopOptions lo;
+  lo.step = options.step;
+  lo.search = options.search;
+  ZoomOutRun run = ZoomOutOnSample(C0.transpose(), s.Phi, s.w, k, lo);
+  if (iterations != nullptr) *iterations = run.steps;
+  return run.C.transpose();
 }
 
 SolverResult OptimizeMap(const FunctionalMapProblem& problem, const SolverOptions& options) {

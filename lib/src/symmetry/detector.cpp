@@ -9,6 +9,7 @@
 #include "pcofm/fmap/convert_map.h"
 #include "pcofm/fmap/pointwise_map.h"
 #include "pcofm/fmap/solvers.h"
+#include "pcofm/fmap/zoomout.h"
 #include "pcofm/geometry/geodesics.h"
 #include "pcofm/geometry/orientation.h"
 #include "pcofm/symmetry/options.h"
@@ -323,17 +324,15 @@ Eigen::MatrixXd SymmetryDetector::FallbackStart(double* best_score) const {
     Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m + 1, m + 1);
     for (int j = 0; j < m; ++j)
       if (pattern & (1 << j)) C(j + 1, j + 1) = -1;
-    std::vector<int> image;
-    for (int k = m + 1; k <= kmax; ++k) {
-      const Eigen::MatrixXd q = phiS.leftCols(C.rows()) * C.transpose();
-      image = NearestRows(phiS.leftCols(C.rows()), q);  // indices into S
-      if (k == kmax) break;
-      // C = argmin ||Phi_S[:, :k] C^T - Phi_S[T(S), :k]||: least squares, then orthogonal.
-      Eigen::MatrixXd target(ns, k);
-      for (int i = 0; i < ns; ++i) target.row(i) = phiS.row(image[i]).leftCols(k);
-      const Eigen::MatrixXd Ct = phiS.leftCols(k).colPivHouseholderQr().solve(target);
-      C = ProjectToOrthogonal(Ct.transpose());
+    if (kmax > m + 1) {
+      // One ICP step at size m + 1, then ZoomOut to kmax - 1 on the sources.
+      ZoomOutLoopOptions lo;
+      lo.iterations_at_start = 1;
+      lo.orthogonal = true;
+      C = ZoomOutOnSample(C, phiS, Eigen::VectorXd(), kmax - 1, lo).C;
     }
+    const std::vector<int> image = NearestRows(  // indices into S
+        phiS.leftCols(C.rows()), phiS.leftCols(C.rows()) * C.transpose());
     std::vector<int> verts(ns);
     for (int i = 0; i < ns; ++i) verts[i] = S[image[i]];
     if (SourceDisplacement(ctx.agd, verts, ctx.max_geodesic_distance) < 0.05)

@@ -1,5 +1,4 @@
-// pcofm/fmap/convert_map.h - Algorithm 1, step 3.1: T <- ConvertMap(C2), and the
-// spectral upsampling that refines C before it.
+// pcofm/fmap/convert_map.h - Algorithm 1, step 3.1: T <- ConvertMap(C2).
 //
 // ConvertMap: the functional map C (k x k) becomes a vertex map by nearest
 // neighbours in the spectral embedding, T(y) = argmin_z ||Phi_z - (Phi C^T)_y||
@@ -16,11 +15,7 @@
 // brute force on all but a small fraction of vertices, where it returns a
 // neighbour of the exact answer (measured when it was written; no test compares it
 // with brute force: tests/pipeline_test.cpp checks the maps it returns).
-//
-// SampledZoomOut (Melzi et al. 2019, on a vertex sample): from C0 (k0 x k0),
-// repeat  T = NN(Phi_k C_k^T) on the samples;  C_{k+step} = argmin ||Phi_S C^T -
-// Phi_{T(S)}||  (least squares on the sample rows)  until k = k_end. Cost is
-// independent of #V beyond the samples.
+// The ZoomOut refinement of C2 before it is in zoomout.h.
 #pragma once
 
 #include <vector>
@@ -44,16 +39,5 @@ struct ConvertMapOptions {
 std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
                             const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
                             const ConvertMapOptions& options = {});
-
-struct SampledZoomOutOptions {
-  int num_samples = 3000;  // vertices used (all if fewer); chosen deterministically
-  int step = 5;
-  unsigned seed = 1;
-  int num_threads = 2;  // nearest-neighbour queries; the result does not depend on it
-};
-
-// C0: k0 x k0 with k0 <= k_end <= basis.k(). Returns k_end x k_end.
-Eigen::MatrixXd SampledZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basis, int k_end,
-                               const SampledZoomOutOptions& options = {});
 
 }  // namespace pcofm

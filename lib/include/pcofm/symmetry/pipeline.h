@@ -18,7 +18,7 @@
 //   1.5 SelectElectors -> P_V                                         (electors.h)
 //   2.1 ElectorsVoting -> P2                                          (electors.h)
 //   2.2 fixed disks around P2 (detector.h); 2.3 OptimizeMap -> C2
-//   refine        optional ZoomOut of C2                              (solvers.h)
+//   refine        optional ZoomOut of C2                              (zoomout.h)
 //   3.1 ConvertMap: C2 -> T, parts searched in their partner part     (convert_map.h)
 //   verify        involution rate, distortion, orientation of T -> confidence (map_verification.h)
 //   separate parts  the pieces CleanMesh dropped (eyes, teeth, isolated
