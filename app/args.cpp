@@ -102,4 +102,16 @@ void ArgParser::Finish() {
     if (!used_[i]) throw UsageError(command_ + ": unknown argument '" + args_[i] + "'");
 }
 
+DetectOptions ReadDetectOptions(const std::string& options_file,
+                                const std::vector<std::string>& sets) {
+  DetectOptions options;
+  if (!options_file.empty()) LoadDetectOptions(options_file, &options);
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw Error("--set", "expected NAME=VALUE, got '" + s + "'");
+    SetDetectOption(&options, s.substr(0, eq), s.substr(eq + 1));
+  }
+  return options;
+}
+
 }  // namespace pcofm::cli

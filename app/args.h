@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "pcofm/symmetry/options.h"
+
 namespace pcofm::cli {
 
 struct UsageError : std::runtime_error {
@@ -44,5 +46,11 @@ class ArgParser {
   bool help_ = false;
   int Find(const std::string& name) const;  // index of the flag, -1 if absent
 };
+
+// The options of --options FILE (JSON or YAML; none if empty) with each --set
+// NAME=VALUE applied on top, in order. \throw pcofm::Error naming --set, the file or
+// the field.
+DetectOptions ReadDetectOptions(const std::string& options_file,
+                                const std::vector<std::string>& sets);
 
 }  // namespace pcofm::cli

@@ -492,13 +492,7 @@ int RunBench(const std::vector<std::string>& args) {
   }
   if (out.empty()) out = manifest.empty() ? "bench-" + dataset + "-" + gt : "bench-manifest";
 
-  DetectOptions base;
-  if (!options_file.empty()) LoadDetectOptions(options_file, &base);
-  for (const auto& s : sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw Error("--set", "expected NAME=VALUE, got '" + s + "'");
-    SetDetectOption(&base, s.substr(0, eq), s.substr(eq + 1));
-  }
+  DetectOptions base = ReadDetectOptions(options_file, sets);
   if (jobs > 1) base.num_threads = 1;  // the jobs use the cores
 
   std::vector<BenchmarkShape> all = manifest.empty() ? ListBenchmarkShapes(data_dir, dataset, gt)

@@ -162,13 +162,7 @@ int RunCompareSolvers(const std::vector<std::string>& args) {
   if (instance != "c1" && instance != "c2")
     throw Error("--instance", "expected c1 or c2, got '" + instance + "'");
   if (repeat < 1) throw Error("--repeat", "must be at least 1");
-  DetectOptions options;
-  if (!options_file.empty()) LoadDetectOptions(options_file, &options);
-  for (const auto& s : sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw Error("--set", "expected NAME=VALUE, got '" + s + "'");
-    SetDetectOption(&options, s.substr(0, eq), s.substr(eq + 1));
-  }
+  DetectOptions options = ReadDetectOptions(options_file, sets);
   if (has_k) {
     if (k_flag < 2) throw Error("--k", "must be at least 2");
     options.basis.k = k_flag;

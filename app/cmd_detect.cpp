@@ -100,8 +100,8 @@ options:
                      printed, one line each: "pcofm: MESH: repaired: ..."), and no
                      warning when a solve stops at its iteration or time limit
 
-exit status: 0 symmetry found; 3 no reliable symmetry found (confidence < 0.5;
-the outputs are still written, but do not trust the map); 1 bad input or option
+exit status: 0 symmetry found; 3 no reliable symmetry found (confidence below
+min_confidence, 0.5 unless --set min_confidence=X; the outputs are still written, but do not trust the map); 1 bad input or option
 (one line on stderr, no output written); 2 usage.
 )";
 
@@ -485,13 +485,7 @@ int RunDetect(const std::vector<std::string>& args) {
   p.Finish();
   const bool batch = !out_dir.empty() || batch_inputs || pos.size() > 1;
 
-  DetectOptions options;
-  if (!options_file.empty()) LoadDetectOptions(options_file, &options);
-  for (const auto& s : sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw Error("--set", "expected NAME=VALUE, got '" + s + "'");
-    SetDetectOption(&options, s.substr(0, eq), s.substr(eq + 1));
-  }
+  DetectOptions options = ReadDetectOptions(options_file, sets);
   if (!solver.empty()) SetDetectOption(&options, "solver.name", solver);
   if (no_voting) options.use_voting = false;
   if (no_zoomout) options.refine_zoomout = false;

@@ -153,6 +153,20 @@ Termination FromCeres(ceres::TerminationType type, const std::string& message, b
   return Termination::kFailure;
 }
 
+// The run a Ceres solve (Solver or GradientProblemSolver) ended with.
+template <class Summary>
+RunInfo FromCeresRun(const Summary& summary, const RowMatrix& x, const RelativeGradientStop& stop,
+                     std::vector<SolverTracePoint> trace, bool verbose) {
+  RunInfo out;
+  out.C = x;
+  out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+  out.termination =
+      FromCeres(summary.termination_type, summary.message, stop.reached(), &out.detail);
+  out.trace = std::move(trace);
+  if (verbose) LOG(INFO) << summary.BriefReport();
+  return out;
+}
+
 // ||skewpart(C^T G)||_F: the Riemannian gradient norm of f at an orthogonal C.
 double RiemannianGradientNorm(const FunctionalMapProblem& problem, const Eigen::MatrixXd& C) {
   Eigen::MatrixXd G;
@@ -237,14 +251,7 @@ RunInfo CeresLbfgsRun(Objective f, const Eigen::MatrixXd& start, const SolverOpt
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(opts, *gp, x.data(), &summary);
   if (objective->failed_at().size()) ThrowNonFinite(f, objective->failed_at());
-  RunInfo out;
-  out.C = x;
-  out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-  out.termination =
-      FromCeres(summary.termination_type, summary.message, stop.reached(), &out.detail);
-  out.trace = std::move(trace);
-  if (o.verbose) LOG(INFO) << summary.BriefReport();
-  return out;
+  return FromCeresRun(summary, x, stop, std::move(trace), o.verbose);
 }
 
 // L-BFGS with Ceres, on the orthogonal group or unconstrained. The diagonal chart
@@ -318,13 +325,7 @@ RunInfo CeresTrustRegion(const FunctionalMapProblem& problem, const Eigen::Matri
   opts.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(opts, &p, &summary);
-  out.C = x;
-  out.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-  out.termination =
-      FromCeres(summary.termination_type, summary.message, stop.reached(), &out.detail);
-  out.trace = std::move(trace);
-  if (o.verbose) LOG(INFO) << summary.BriefReport();
-  return out;
+  return FromCeresRun(summary, x, stop, std::move(trace), o.verbose);
 }
 
 // Wen & Yin (2013), Algorithm 2 (curvilinear search with BB steps, non-monotone

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <tuple>
@@ -87,30 +88,31 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
 
   // --- basis + HKS/WKS as one task; AGD, the heat solver and SDF beside it. Each
   // task keeps its own error, so the basis's is reported first whatever the timing.
-  double t_agd = 0, t_sdf = 0, t_heat = 0, t_basis = 0, t_desc = 0;
+  struct Stage {
+    const char* name;
+    std::function<void()> run;
+  };
+  const std::vector<Stage> tasks[2] = {
+      {{"basis", [&] { ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis); }},
+       {"hks_wks",
+        [&] {
+          ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
+          ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
+        }}},
+      {{"agd", [&] { ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd); }},
+       {"heat_factorization", [&] { ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F); }},
+       {"sdf", [&] { ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf); }}}};
+  std::vector<StageTime> times[2];
   std::exception_ptr errors[2];
   ParallelFor(
       2,
       [&](int task) {
         try {
-          auto t = Clock::now();
-          if (task == 0) {
-            ctx.basis = ComputeEigenbasis(ctx.V, ctx.F, o.basis);
-            t_basis = Seconds(t);
-            t = Clock::now();
-            ctx.hks = HeatKernelSignature(ctx.basis, o.hks);
-            ctx.wks = WaveKernelSignature(ctx.basis, o.wks);
-            t_desc = Seconds(t);
-            return;
+          for (const Stage& stage : tasks[task]) {
+            const auto t = Clock::now();
+            stage.run();
+            times[task].push_back({stage.name, Seconds(t)});
           }
-          ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd);
-          t_agd = Seconds(t);
-          t = Clock::now();
-          ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F);
-          t_heat = Seconds(t);
-          t = Clock::now();
-          ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf);
-          t_sdf = Seconds(t);
         } catch (...) {
           errors[task] = std::current_exception();
         }
@@ -118,11 +120,8 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
       o.num_threads > 1 ? 2 : 1);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  clock.Add("basis", t_basis);
-  clock.Add("hks_wks", t_desc);
-  clock.Add("agd", t_agd);
-  clock.Add("heat_factorization", t_heat);
-  clock.Add("sdf", t_sdf);
+  for (const auto& task_times : times)
+    for (const StageTime& st : task_times) clock.Add(st.name, st.seconds);
   ctx.max_geodesic_distance = ctx.agd.max_geodesic_distance;
   if (!(ctx.max_geodesic_distance > 0)) throw Error("mesh", "has no extent");
   return ctx;
