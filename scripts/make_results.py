@@ -231,6 +231,49 @@ def curves(res, img, name):
     return out
 
 
+CONF_BINS = (0.0, 0.1, 0.3, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0001)
+CONF_THRESHOLDS = (0.3, 0.4, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8)
+
+
+def confidence_tables(runs, w):
+    """Confidence bins against the fraction of correct maps (rate > 75%), and what each
+    min_confidence would trade: confident wrong maps (exit 0) against correct ones
+    flagged (exit 3)."""
+    obs = {}  # label -> [(confidence, correct)]
+    for lbl, res in runs:
+        obs[lbl] = [(s["methods"]["ours"].get("confidence", 0.0), rate(s, "ours") > 0.75)
+                    for s in res["shapes"] if "ours" in s["methods"]]
+    labels = [lbl for lbl, _ in runs]
+    w("| confidence | " + " | ".join(f"{lbl}: correct / maps" for lbl in labels)
+      + " | all: correct |")
+    w("|---|" + "---|" * (len(labels) + 1))
+    for lo, hi in zip(CONF_BINS[:-1], CONF_BINS[1:]):
+        cells, good, total = [], 0, 0
+        for lbl in labels:
+            inb = [c for conf, c in obs[lbl] if lo <= conf < hi]
+            cells.append(f"{sum(inb)} / {len(inb)}")
+            good += sum(inb)
+            total += len(inb)
+        name = f"[{lo:.1f}, {min(hi, 1.0):.1f}" + ("]" if hi > 1 else ")")
+        w(f"| {name} | " + " | ".join(cells) + " | "
+          + (f"{100.0 * good / total:.0f}%" if total else "-") + " |")
+    w("")
+    allobs = [o for lbl in labels for o in obs[lbl]]
+    wrong = sum(1 for _, c in allobs if not c)
+    right = len(allobs) - wrong
+    w(f"What `min_confidence` trades, over these {len(allobs)} maps ({wrong} wrong, "
+      f"{right} correct): a wrong map at or above it exits 0 (a confident wrong answer), "
+      "a correct one below it exits 3.\n")
+    w("| min_confidence | confident wrong (exit 0) | correct flagged (exit 3) |")
+    w("|---|---|---|")
+    for t in CONF_THRESHOLDS:
+        cw = sum(1 for conf, c in allobs if not c and conf >= t)
+        cf = sum(1 for conf, c in allobs if c and conf < t)
+        mark = " (default)" if t == 0.5 else ""
+        w(f"| {t:.2f}{mark} | {cw} / {wrong} | {cf} / {right} ({100.0 * cf / max(right, 1):.1f}%) |")
+    w("")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -345,6 +388,13 @@ def main():
         s = stats(sk["shapes"], "ours")
         w(f"| SCAPE Kim: rate >= 92.0 | {s[0]:.1f}, {s[1]}/{s[2]} | {'yes' if s[0] >= 92 else 'no'} |")
     w("")
+
+    w("## Confidence against correctness\n")
+    w("`confidence` (docs/pipeline.md, the verification) is computed from the map alone. "
+      "A map is correct here when its correspondence rate is above 75%. TOSCA U and "
+      "TOSCA Kim are the same shapes under two ground truths.\n")
+    confidence_tables([(lbl, res) for lbl, res in (("TOSCA U", tu), ("TOSCA Kim", tk),
+                                                  ("SCAPE Kim", sk)) if res], w)
 
     w("## Run time\n")
     w(f"Machine: {machine()}. The runs shared the machine with other work (compilers, "

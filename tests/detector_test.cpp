@@ -117,7 +117,23 @@ TEST(SymmetryDetector, DefaultScriptIsTheStagesInOrder) {
   const VotedConstraints voted = d.ElectorsVoting(d.SelectElectors(c1.result.C, c), c);
   const Eigen::MatrixXd C2 = d.RefineZoomOut(d.OptimizeC2(c, voted, c1.result.C).result.C);
   EXPECT_EQ(r.C2, C2);
-  EXPECT_DOUBLE_EQ(r.confidence, d.Verify(d.ConvertMap(C2, c.regions)).confidence);
+  const std::vector<int> T = d.ConvertMap(C2, c.regions);
+  EXPECT_DOUBLE_EQ(r.confidence, d.Verify(T).confidence);
+  // min_confidence decides `reliable` (and with it the CLI's exit 3 and the retry):
+  // for the map found and for the identity (not a reflection: confidence 0).
+  std::vector<int> identity_map(T.size());
+  for (size_t v = 0; v < T.size(); ++v) identity_map[v] = static_cast<int>(v);
+  const std::vector<int>& identity = identity_map;
+  for (double min_confidence : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    DetectOptions strict = o;
+    strict.min_confidence = min_confidence;
+    const SymmetryDetector ds(shape, strict);
+    for (const std::vector<int>* map : {&T, &identity}) {
+      const MapVerification check = ds.Verify(*map);
+      EXPECT_EQ(check.reliable, check.confidence >= min_confidence) << min_confidence;
+    }
+  }
+  EXPECT_EQ(d.Verify(identity).confidence, 0.0);
 }
 
 TEST(SymmetryDetector, BadPairsAndOptionsNameTheProblem) {

@@ -371,7 +371,7 @@ MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
   if (static_cast<Eigen::Index>(T.size()) != ctx.V.rows())
     throw Error("map", "has " + std::to_string(T.size()) + " entries, the shape " +
                            std::to_string(ctx.V.rows()) + " vertices");
-  return VerifyMap(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T);
+  return VerifyMap(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, options_.min_confidence);
 }
 
 FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& ctx,

@@ -69,7 +69,7 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
 }
 
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
-                          double D, const std::vector<int>& T) {
+                          double D, const std::vector<int>& T, double min_confidence) {
   MapVerification r;
   std::vector<int> image(agd.sources.size());
   for (size_t i = 0; i < agd.sources.size(); ++i) image[i] = T[agd.sources[i]];
@@ -81,7 +81,7 @@ MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, co
   r.orientation_reversal = OrientationReversal(F, T);
   const double orient_conf = std::clamp((r.orientation_reversal - 0.5) / 0.4, 0.0, 1.0);
   r.confidence = dist_conf * r.involution_rate * orient_conf;
-  r.reliable = r.confidence >= 0.5;
+  r.reliable = r.confidence >= min_confidence;
   return r;
 }
 

@@ -15,7 +15,7 @@
 //                         faces map onto faces (too noisy to tell)
 //   confidence = involution_rate x clamp(1.5 - distortion D / eps, 0, 1)
 //                x clamp((orientation_reversal - 0.5) / 0.4, 0, 1), in [0, 1];
-//   reliable = confidence >= 0.5.
+//   reliable = confidence >= min_confidence (DetectOptions::min_confidence, 0.5).
 // A correct map is noisy at the eps scale (TOSCA wolf2 and dog5, 99.5-100% of the
 // benchmark points right: T(T(v)) within eps for 96-97% of v, distortion 0.33-0.39
 // eps), while a map that swaps a limb wrongly is off by a limb's length, many eps.
@@ -34,12 +34,12 @@ struct MapVerification {
   double distortion = 0;  // / D, the maximum geodesic distance
   double orientation_reversal = 0;
   double confidence = 0;
-  bool reliable = false;
+  bool reliable = false;  // confidence >= min_confidence
 };
 
 // V: #V x 3 at unit area; D: the maximum geodesic distance of V (agd.max_geodesic_distance).
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
-                          double D, const std::vector<int>& T);
+                          double D, const std::vector<int>& T, double min_confidence = 0.5);
 
 // The measures one by one. tolerance: eps in V's units.
 double InvolutionRate(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance);

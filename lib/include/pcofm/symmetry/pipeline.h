@@ -34,7 +34,7 @@
 //     eigenfunctions that induces the least distorted non-trivial involution, and
 //     refined by ZoomOut. The report says which path ran.
 //   - ZoomOut refinement of C2.
-//   - retry: a map that fails its own check (confidence < 0.5) is computed again
+//   - retry: a map that fails its own check (confidence < min_confidence) is computed again
 //     with a relaxed D_iso bound; the more confident map is returned.
 //   - separate parts: pieces the clean-up dropped get the local mirror (separate_parts.h).
 #pragma once
@@ -113,7 +113,11 @@ struct DetectOptions {
   int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;        // ConvertMap searches parts in their partner part
   SeparatePartsOptions separate_parts;  // the dropped pieces (separate_parts.enabled)
-  // A map whose confidence is below 0.5 (path "pairs", selection "largest") is
+  // A map whose confidence is below min_confidence is unreliable: SymmetryResult::
+  // reliable is false and `pcofm detect` exits 3. docs/RESULTS.md tabulates the
+  // fraction of correct maps per confidence bin on TOSCA and SCAPE, to choose it by.
+  double min_confidence = 0.5;
+  // An unreliable map (path "pairs", selection "largest") is
   // computed again from step 1.2 with pairs.max_mean_distortion x
   // retry_distortion_factor; the more confident of the two is returned
   // (SymmetryResult::retried / retry_kept).
@@ -186,8 +190,10 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Bool("restrict_to_parts", &o.restrict_to_parts,
          "ConvertMap searches parts in their partner part");
   f.Group("separate_parts", &o.separate_parts);
+  f.Double("min_confidence", &o.min_confidence,
+           "a map below this confidence is unreliable (exit 3; retried)", Bounds::Between(0, 1));
   f.Bool("retry_unreliable", &o.retry_unreliable,
-         "confidence < 0.5: run again with a relaxed D_iso bound, keep the better");
+         "an unreliable map: run again with a relaxed D_iso bound, keep the better");
   f.Double("retry_distortion_factor", &o.retry_distortion_factor,
            "the retry's pairs.max_mean_distortion factor", Bounds::Positive());
   f.Int("num_threads", &o.num_threads, "threads of every stage (results do not depend on it)",
@@ -238,7 +244,7 @@ struct SymmetryResult {
   double orientation_reversal = 0;
   // involution_rate x clamp(1.5 - distortion x D / eps, 0, 1)
   //   x clamp((orientation_reversal - 0.5) / 0.4, 0, 1), in [0, 1];
-  // below 0.5: do not trust the map.
+  // below DetectOptions::min_confidence (0.5): do not trust the map.
   double confidence = 0;
   bool reliable = false;
   std::vector<std::string> repairs;  // what CleanMesh did
