@@ -31,6 +31,8 @@ docs/shapes.md) and writes it to FILE (.off, .obj or .ply, optionally .xz).
 KIND is one of:
   animal     four legs, neck, head, ears, tail; exactly mirror symmetric in x
   humanoid   torso, head, two arms, two legs (A-pose); mirror symmetric in x
+  insect     six legs, two antennae, abdomen with two cerci; mirror symmetric in x
+  octopus    body, mantle, eight arms of four lengths; mirror symmetric in x
   vase       closed surface of revolution about y (mirror built in x)
   table      slab on four legs; mirror symmetric in x and in y
   blob       random smooth star-shaped blob, no symmetry

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "pcofm/fmap/convert_map.h"
 #include "pcofm/fmap/pointwise_map.h"
@@ -60,6 +62,26 @@ const Fixture& Humanoid() {
     x->prepared = PrepareShape(x->bent, SmallOptions());
     return x;
   }();
+  return *f;
+}
+
+// The many-extremity shapes (shapes.h), bent at every limb, both sides differently.
+const Fixture& ManyLimbed(const std::string& kind) {
+  static std::map<std::string, const Fixture*> cache;
+  auto& f = cache[kind];
+  if (f == nullptr) {
+    auto* x = new Fixture;
+    ShapeOptions so;
+    so.target_vertices = 2500;
+    x->shape = MakeShape(kind, so);
+    std::vector<Bend> bends;
+    for (size_t i = 0; i < x->shape.limbs.size(); ++i)
+      bends.push_back(
+          {x->shape.limbs[i].name, 0.35 * std::sin(1.7 * static_cast<double>(i) + 0.4)});
+    x->bent = BendNearIsometric(x->shape, bends).mesh;
+    x->prepared = PrepareShape(x->bent, SmallOptions());
+    f = x;
+  }
   return *f;
 }
 
@@ -151,6 +173,25 @@ TEST(DetectSymmetry, BentHumanoidAbove95Percent) {
   const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
   EXPECT_TRUE(r.reliable);
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
+}
+
+// Eight arms (shapes.h): the nine-point invariant set holds the eight tips and the
+// mantle, and the map is right everywhere.
+TEST(DetectSymmetry, BentOctopusAbove95Percent) {
+  const Fixture& f = ManyLimbed("octopus");
+  const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
+  EXPECT_TRUE(r.reliable);
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
+}
+
+// Ten extremities, one more than the invariant set holds, and three legs a side of
+// one length: the mirror is found (a wrong reflection or a rotation of the legs
+// scores far lower), but not yet everywhere (docs/RESULTS.md, generated shapes).
+TEST(DetectSymmetry, BentInsectFindsTheMirror) {
+  const Fixture& f = ManyLimbed("insect");
+  const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.75);
+  EXPECT_GT(r.orientation_reversal, 0.5);
 }
 
 // The retry of an unreliable map (DetectOptions::retry_unreliable): a reliable map

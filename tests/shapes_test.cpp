@@ -205,6 +205,7 @@ TEST_P(GeneratedShapeTest, Invariants) {
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, GeneratedShapeTest,
                          ::testing::Values(KindCase{"animal", 1500}, KindCase{"humanoid", 1500},
+                                           KindCase{"insect", 1500}, KindCase{"octopus", 1500},
                                            KindCase{"vase", 1000}, KindCase{"table", 1200},
                                            KindCase{"blob", 1000}),
                          [](const auto& info) { return info.param.kind; });
@@ -353,7 +354,7 @@ TEST(GeneratedShapes, RejectsBadOptions) {
   b.amplitude = 0.3;
   b.num_bumps = 0;
   EXPECT_THROW(MakeRandomBlob(b), Error);
-  EXPECT_EQ(ShapeKinds().size(), 6u);
+  EXPECT_EQ(ShapeKinds().size(), 8u);
 }
 
 }  // namespace

@@ -257,10 +257,16 @@ GeneratedShape BuildFigure(const std::string& kind, const Figure& figure,
   const int n = shape.mesh.num_vertices();
   shape.limb_of_vertex.assign(static_cast<size_t>(n), -1);
   if (figure.limbs.empty()) return shape;
+  // A vertex on the mirror plane belongs to the body or to a limb on the plane, never
+  // to one side's limb (the octopus's front and back arms reach the plane inside the body).
   auto label = [&](const Vector3d& p) {
+    const bool on_plane = p.x() == 0.0;
     double best = 1e300;
     int limb = -1;
     for (const Primitive& prim : figure.parts) {
+      if (on_plane && prim.limb >= 0 &&
+          figure.limbs[static_cast<size_t>(prim.limb)].mirror != prim.limb)
+        continue;
       const double d = prim.Distance(p);
       if (d < best) best = d, limb = prim.limb;
     }
@@ -392,6 +398,78 @@ GeneratedShape MakeMirrorHumanoid(const ShapeOptions& options) {
   s.radius = 1.05;
   s.feature_size = 0.03;
   return BuildFigure("humanoid", fig, s, options);
+}
+
+GeneratedShape MakeMirrorInsect(const ShapeOptions& options) {
+  Figure fig;
+  fig.blend = 0.03;
+  const Vector3d forward = Vector3d::UnitZ(), up = Vector3d::UnitY();
+  // Six straight legs from the thorax, splayed out and down; the front pair
+  // leans forward, the hind pair back.
+  struct LegSpec {
+    const char* left;
+    const char* right;
+    double z, dz;
+  };
+  const LegSpec legs[] = {{"front_left_leg", "front_right_leg", 0.07, 0.17},
+                          {"middle_left_leg", "middle_right_leg", 0.0, 0.0},
+                          {"hind_left_leg", "hind_right_leg", -0.07, -0.2}};
+  for (const LegSpec& l : legs) {
+    const Vector3d root(0.04, 0.24, l.z), tip(0.43, 0.0, l.z + l.dz);
+    const int leg = fig.AddMirroredLimbs(
+        MakeLimb(l.left, root, tip, forward, {{"hip", 0.1, 0.1}, {"knee", 0.26, 0.12}}), l.right);
+    fig.AddMirroredPart(RoundCone(root, 0.034, tip, 0.022, leg));
+  }
+  const Vector3d antenna_root(0.025, 0.3, 0.23), antenna_tip(0.15, 0.47, 0.46);
+  const int antenna = fig.AddMirroredLimbs(
+      MakeLimb("left_antenna", antenna_root, antenna_tip, up, {{"base", 0.05, 0.08}}),
+      "right_antenna");
+  fig.AddMirroredPart(RoundCone(antenna_root, 0.022, antenna_tip, 0.016, antenna));
+  const Vector3d abdomen_a(0, 0.25, -0.1), abdomen_b(0, 0.29, -0.56);
+  const int abdomen =
+      fig.AddLimb(MakeLimb("abdomen", abdomen_a, abdomen_b, up, {{"base", 0.1, 0.15}}));
+  // Two cerci, tail filaments at the end of the abdomen (they bend with it).
+  fig.AddMirroredPart(RoundCone({0.03, 0.28, -0.5}, 0.022, {0.13, 0.31, -0.74}, 0.016, abdomen));
+  fig.parts.push_back(Ellipsoid({0, 0.25, 0}, {0.075, 0.065, 0.13}));              // thorax
+  fig.parts.push_back(Ellipsoid({0, 0.27, 0.19}, {0.07, 0.065, 0.065}));           // head
+  fig.parts.push_back(Ellipsoid({0, 0.27, -0.34}, {0.11, 0.095, 0.21}, abdomen));  // abdomen
+  fig.AddMirroredPart(Ellipsoid({0.045, 0.29, 0.225}, {0.03, 0.03, 0.03}));        // eyes
+
+  internal::ImplicitSurface s;
+  s.center = Vector3d(0, 0.22, -0.04);
+  s.radius = 0.8;
+  s.feature_size = 0.02;
+  return BuildFigure("insect", fig, s, options);
+}
+
+GeneratedShape MakeMirrorOctopus(const ShapeOptions& options) {
+  Figure fig;
+  fig.blend = 0.05;
+  // Eight arms around the body, four on each side, at 67.5, 22.5, -22.5 and -67.5
+  // degrees from the +x axis in the x-z plane (front to back), reaching out and
+  // down; they grow longer towards the back, so no rotation maps the arms onto
+  // themselves: the mirror x -> -x is the one symmetry.
+  const double angles[] = {67.5, 22.5, -22.5, -67.5}, lengths[] = {0.62, 0.7, 0.78, 0.86};
+  for (int i = 0; i < 4; ++i) {
+    const double t = angles[i] * M_PI / 180.0;
+    const Vector3d out(std::cos(t), 0.0, std::sin(t));
+    const Vector3d root = Vector3d(0, 0.2, 0) + 0.06 * out;
+    const Vector3d tip = root + lengths[i] * (out - 0.45 * Vector3d::UnitY()).normalized();
+    const std::string k = std::to_string(i + 1);
+    const int arm = fig.AddMirroredLimbs(MakeLimb("left_arm_" + k, root, tip, Vector3d::UnitY(),
+                                                  {{"base", 0.16, 0.14}, {"middle", 0.42, 0.14}}),
+                                         "right_arm_" + k);
+    fig.AddMirroredPart(RoundCone(root, 0.07, tip, 0.022, arm));
+  }
+  fig.parts.push_back(Ellipsoid({0, 0.26, 0}, {0.19, 0.13, 0.19}));        // body
+  fig.parts.push_back(Ellipsoid({0, 0.5, -0.12}, {0.19, 0.25, 0.23}));     // mantle
+  fig.AddMirroredPart(Ellipsoid({0.11, 0.37, 0.14}, {0.05, 0.05, 0.05}));  // eyes
+
+  internal::ImplicitSurface s;
+  s.center = Vector3d(0, 0.2, 0);
+  s.radius = 1.1;
+  s.feature_size = 0.025;
+  return BuildFigure("octopus", fig, s, options);
 }
 
 GeneratedShape MakeVase(const ShapeOptions& options) {
@@ -527,7 +605,7 @@ GeneratedShape MakeSphereShape(const ShapeOptions& options) {
 }
 
 std::vector<std::string> ShapeKinds() {
-  return {"animal", "humanoid", "vase", "blob", "table", "sphere"};
+  return {"animal", "humanoid", "insect", "octopus", "vase", "blob", "table", "sphere"};
 }
 
 GeneratedShape MakeShape(const std::string& kind, const ShapeOptions& options) {
@@ -537,6 +615,8 @@ GeneratedShape MakeShape(const std::string& kind, const ShapeOptions& options) {
     return MakeMirrorAnimal(o);
   }
   if (kind == "humanoid") return MakeMirrorHumanoid(options);
+  if (kind == "insect") return MakeMirrorInsect(options);
+  if (kind == "octopus") return MakeMirrorOctopus(options);
   if (kind == "vase") return MakeVase(options);
   if (kind == "table") return MakeTable(options);
   if (kind == "sphere") return MakeSphereShape(options);

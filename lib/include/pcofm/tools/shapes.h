@@ -6,7 +6,8 @@
 // MakeIcosphere(level, radius): the icosahedron subdivided `level` times and
 // projected to the sphere; 10 * 4^level + 2 vertices, 20 * 4^level faces.
 //
-// Mirror-built shapes (MakeMirrorAnimal, MakeMirrorHumanoid, MakeVase, MakeTable):
+// Mirror-built shapes (MakeMirrorAnimal, MakeMirrorHumanoid, MakeMirrorInsect,
+// MakeMirrorOctopus, MakeVase, MakeTable):
 //   1. the shape is a smooth implicit function f (f < 0 inside): a smooth union
 //      (polynomial smooth-min) of round cones and ellipsoids, evaluated at
 //      (|x|, y, z) so that it is exactly even in x;
@@ -80,7 +81,7 @@ struct Limb {
 };
 
 struct GeneratedShape {
-  std::string kind;  // "animal", "humanoid", "vase", "blob", "table", "sphere"
+  std::string kind;  // one of ShapeKinds()
   Mesh mesh;
   std::vector<int> symmetry;        // #V: the mirror x -> -x; empty if the shape has none
   std::vector<int> symmetry_y;      // #V: the mirror y -> -y (the table only); else empty
@@ -116,6 +117,21 @@ GeneratedShape MakeMirrorAnimal(const AnimalOptions& options = {});
 // ("hip", "knee"), neck ("base"). \throw pcofm::Error("target_vertices", ...).
 GeneratedShape MakeMirrorHumanoid(const ShapeOptions& options = {});
 
+// An insect: thorax, head with eyes, abdomen with two cerci (tail filaments), six
+// straight legs splayed out and down from the thorax and two antennae; ten
+// extremities, more than the nine points of the paper's invariant set. Frame as
+// the animal's (y up, z forward); about 1.2 long and 0.9 across the legs. Limbs:
+// front_left_leg, front_right_leg, middle_left_leg, middle_right_leg,
+// hind_left_leg, hind_right_leg ("hip", "knee"), left_antenna, right_antenna
+// ("base"), abdomen ("base"; carries the cerci).
+GeneratedShape MakeMirrorInsect(const ShapeOptions& options = {});
+
+// An octopus: a body with eyes under a mantle and eight arms around it, four on
+// each side, longer towards the back (so the mirror x -> -x is its one symmetry).
+// Frame as the animal's; about 1.6 across the arms. Limbs: left_arm_1..4 and
+// right_arm_1..4, 1 the front pair ("base", "middle").
+GeneratedShape MakeMirrorOctopus(const ShapeOptions& options = {});
+
 // A closed surface of revolution about the y axis (a vase with a foot, a belly
 // and a neck): every plane through the y axis is a mirror, so it has no single
 // answer. Built mirror-symmetric in x (symmetry is x -> -x, one of them).
@@ -147,8 +163,9 @@ GeneratedShape MakeSphereShape(const ShapeOptions& options = {});
 // The kinds MakeShape understands, in a stable order.
 std::vector<std::string> ShapeKinds();
 
-// Dispatch by name ("animal", "humanoid", "vase", "blob", "table", "sphere"),
-// with default kind-specific options. \throw pcofm::Error("kind", ...) if unknown.
+// Dispatch by name ("animal", "humanoid", "insect", "octopus", "vase", "blob",
+// "table", "sphere"), with default kind-specific options. \throw pcofm::Error("kind", ...) if
+// unknown.
 GeneratedShape MakeShape(const std::string& kind, const ShapeOptions& options = {});
 
 }  // namespace pcofm
