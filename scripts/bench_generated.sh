@@ -2,7 +2,8 @@
 # The generated many-extremity shapes in bent poses: for each kind and pose, make
 # the shape with its true mirror map, detect, and score the map against the truth
 # (pcofm evaluate --truth: 200 farthest-point pairs, eps = sqrt(area / (20 pi))).
-# Usage: scripts/bench_generated.sh [PCOFM_BINARY] [OUT_DIR]; prints a Markdown table.
+# Usage: [VERTICES=N] [DETECT_ARGS="--set ..."] scripts/bench_generated.sh [PCOFM_BINARY] [OUT_DIR];
+# prints a Markdown table.
 # The poses are fixed: limb i of pose p is bent by ((7 p + 13 i) mod 61) - 30 degrees
 # at its first joint (both sides independently, so the pose is not symmetric).
 set -euo pipefail
@@ -28,7 +29,7 @@ for kind in insect octopus; do
       --out "$base.off" --out-map "$base.truth" --quiet > /dev/null
     start=$(date +%s.%N)
     status=0
-    "$B" detect "$base.off" --out-map "$base.map" --report "$base.json" --quiet || status=$?
+    "$B" detect "$base.off" --out-map "$base.map" --report "$base.json" --quiet ${DETECT_ARGS:-} || status=$?
     seconds=$(echo "$(date +%s.%N) - $start" | bc)
     rate=$("$B" evaluate "$base.off" --map "$base.map" --truth "$base.truth" --json |
       /usr/bin/python3 -c 'import json,sys; print("%.3f" % json.load(sys.stdin)["rate"])')
