@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "pcofm/fmap/convert_map.h"
@@ -67,20 +68,19 @@ const Fixture& Humanoid() {
 
 // The many-extremity shapes (shapes.h), bent at every limb, both sides differently.
 const Fixture& ManyLimbed(const std::string& kind) {
-  static std::map<std::string, const Fixture*> cache;
-  auto& f = cache[kind];
+  static std::map<std::string, std::unique_ptr<Fixture>> cache;  // freed at exit: no leak report
+  std::unique_ptr<Fixture>& f = cache[kind];
   if (f == nullptr) {
-    auto* x = new Fixture;
+    f = std::make_unique<Fixture>();
     ShapeOptions so;
     so.target_vertices = 2500;
-    x->shape = MakeShape(kind, so);
+    f->shape = MakeShape(kind, so);
     std::vector<Bend> bends;
-    for (size_t i = 0; i < x->shape.limbs.size(); ++i)
+    for (size_t i = 0; i < f->shape.limbs.size(); ++i)
       bends.push_back(
-          {x->shape.limbs[i].name, 0.35 * std::sin(1.7 * static_cast<double>(i) + 0.4)});
-    x->bent = BendNearIsometric(x->shape, bends).mesh;
-    x->prepared = PrepareShape(x->bent, SmallOptions());
-    f = x;
+          {f->shape.limbs[i].name, 0.35 * std::sin(1.7 * static_cast<double>(i) + 0.4)});
+    f->bent = BendNearIsometric(f->shape, bends).mesh;
+    f->prepared = PrepareShape(f->bent, SmallOptions());
   }
   return *f;
 }
