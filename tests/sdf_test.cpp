@@ -30,22 +30,35 @@ Mesh Club() {
   return m;
 }
 
+// Mean SDF at x < -1.5 (the club's thick end) and at x > 1.5 (its thin end), with
+// the vertex counts behind them.
+struct EndMeans {
+  double thick = 0, thin = 0;
+  int n_thick = 0, n_thin = 0;
+};
+
+EndMeans MeansAtTheEnds(const Mesh& m, const Eigen::VectorXd& sdf) {
+  EndMeans e;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (m.V(v, 0) < -1.5) e.thick += sdf(v), ++e.n_thick;
+    if (m.V(v, 0) > 1.5) e.thin += sdf(v), ++e.n_thin;
+  }
+  if (e.n_thick > 0) e.thick /= e.n_thick;
+  if (e.n_thin > 0) e.thin /= e.n_thin;
+  return e;
+}
+
 TEST(ShapeDiameterFunction, ThickerPartHasLargerSdf) {
   const Mesh m = Club();
   const Eigen::VectorXd sdf = ShapeDiameterFunction(m.V, m.F);
   ASSERT_EQ(sdf.size(), m.num_vertices());
   EXPECT_NEAR(sdf.maxCoeff(), 1.0, 1e-15);
   EXPECT_GE(sdf.minCoeff(), 0.0);
-  double thick = 0, thin = 0;
-  int n_thick = 0, n_thin = 0;
-  for (int v = 0; v < m.num_vertices(); ++v) {
-    if (m.V(v, 0) < -1.5) thick += sdf(v), ++n_thick;
-    if (m.V(v, 0) > 1.5) thin += sdf(v), ++n_thin;
-  }
-  ASSERT_GT(n_thick, 10);
-  ASSERT_GT(n_thin, 10);
+  const EndMeans e = MeansAtTheEnds(m, sdf);
+  ASSERT_GT(e.n_thick, 10);
+  ASSERT_GT(e.n_thin, 10);
   // Diameters 2 and 0.6: the ratio of the means is well above 2.
-  EXPECT_GT(thick / n_thick, 2.0 * thin / n_thin);
+  EXPECT_GT(e.thick, 2.0 * e.thin);
 }
 
 TEST(ShapeDiameterFunction, SampledModeKeepsThickAndThinApart) {
@@ -113,14 +126,9 @@ TEST(ShapeDiameterFunction, OpenMeshesAreTurnedOutwardsToo) {
   EXPECT_LT((a - ShapeDiameterFunction(all.V, all.F)).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((a - ShapeDiameterFunction(every_other.V, every_other.F)).cwiseAbs().maxCoeff(), 1e-9);
   // Outward normals matter: the open club is still thick at x < 0 and thin at x > 0.
-  double thick = 0, thin = 0;
-  int n_thick = 0, n_thin = 0;
-  for (int v = 0; v < open.num_vertices(); ++v) {
-    if (open.V(v, 0) < -1.5) thick += a(v), ++n_thick;
-    if (open.V(v, 0) > 1.5) thin += a(v), ++n_thin;
-  }
-  ASSERT_GT(n_thin, 10);
-  EXPECT_GT(thick / n_thick, 2.0 * thin / n_thin);
+  const EndMeans e = MeansAtTheEnds(open, a);
+  ASSERT_GT(e.n_thin, 10);
+  EXPECT_GT(e.thick, 2.0 * e.thin);
 }
 
 TEST(ShapeDiameterFunction, NearlyInvariantToRotation) {
