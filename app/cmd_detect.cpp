@@ -38,6 +38,7 @@ namespace {
 const char kUsage[] =
     R"(usage: pcofm detect MESH [--out-map FILE] [--out-ply FILE] [--out-pairs FILE]
                     [--out-fmap FILE] [--out-fmap-c1 FILE] [--report FILE.json]
+                    [--max-symmetries N] [--out-map-all DIR]
                     [--save-problems DIR] [--solver NAME] [--no-voting] [--k N]
                     [--options FILE] [--set NAME=VALUE]... [--quiet]
        pcofm detect MESH|DIR... [--list FILE] --out-dir DIR [--jobs N] [--ply]
@@ -48,6 +49,8 @@ Finds the global intrinsic reflectional symmetry of MESH (.off, .obj, .ply,
 
 outputs (each written atomically; none is written if the run fails):
   --out-map FILE     one line per vertex: the 0-based index of its mirror vertex
+  --out-map-all DIR  every symmetry found (--max-symmetries), most confident
+                     first: DIR/symmetry_0.map (= --out-map), DIR/symmetry_1.map, ...
   --out-ply FILE     the mesh coloured by the map: a vertex and its image share a
                      hue, the two halves differ in lightness (MeshLab shows it).
                      A .ply also gets per-vertex float properties: quality and
@@ -66,7 +69,9 @@ outputs (each written atomically; none is written if the run fails):
   --report FILE      JSON: input, options, every stage's seconds, counts,
                      thresholds, objective, orthogonality error, confidence, path,
                      "solves" (per Eq. 6 solve: converged, termination,
-                     gradient_norm, iterations, seconds)
+                     gradient_norm, iterations, seconds); with --max-symmetries,
+                     "symmetries": per map its rank, source, confidence, reliable,
+                     involution_rate, distortion, orientation_reversal, pairs_p1
   --save-problems DIR  every Eq. 6 instance the run solved, as DIR/c1, DIR/c2
                      (problem_io.h; re-solve with pcofm compare-solvers DIR/c1)
 batch (several meshes, a directory of meshes, or --list; needs --out-dir):
@@ -84,6 +89,11 @@ batch (several meshes, a directory of meshes, or --list; needs --out-dir):
   exit status: 0 all found; 3 none failed but some have no reliable symmetry;
   1 some failed (their errors are in the summary and on stderr)
 options:
+  --max-symmetries N up to N distinct intrinsic reflections (a table has two, a
+                     vase infinitely many), most confident first; the first is
+                     the one --out-map, --out-ply etc. write and the exit status
+                     follows. Costs one run of steps 1.3-3.1 per candidate
+                     (default 1: the one answer)
   --solver NAME      riemannian-trust-region (default), ceres-lbfgs,
                      ceres-trust-region, wen-yin, ls, ir, zoomout
   --no-voting        skip the electors' vote (steps 2.1-2.3 of Algorithm 1)
@@ -145,8 +155,20 @@ SaveOptions PlyScalars(const std::string& path, const Mesh& mesh, const Symmetry
 
 // Where one run writes; an empty path is not written.
 struct Outputs {
-  std::string map, ply, pairs, fmap, fmap_c1, report, save_problems;
+  std::string map, ply, pairs, fmap, fmap_c1, report, save_problems, map_all;
 };
+
+// --out-map-all DIR must be a writable directory, or one that can be made (made when the
+// maps are written, so a failed run leaves nothing behind).
+void CheckOutputDirectory(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p(dir);
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  if (p.empty()) p = ".";
+  if (!fs::is_directory(p, ec)) throw Error(dir, "'" + p.string() + "' is not a directory");
+  CheckOutputPath((p / "symmetry_0.map").string());
+}
 
 struct OneResult {
   int exit = kExitOk;
@@ -191,6 +213,19 @@ OneResult DetectOne(const std::string& path, const LoadOptions& load, DetectOpti
     if (!out.map.empty()) {
       SaveVertexMap(out.map, result.vertex_map);
       written.push_back(out.map);
+    }
+    if (!out.map_all.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(out.map_all, ec);
+      if (ec) throw Error(out.map_all, "cannot create the directory: " + ec.message());
+      std::vector<const std::vector<int>*> maps;
+      for (const FoundSymmetry& f : result.symmetries) maps.push_back(&f.vertex_map);
+      if (maps.empty()) maps.push_back(&result.vertex_map);
+      for (size_t i = 0; i < maps.size(); ++i) {
+        const std::string file = out.map_all + "/symmetry_" + std::to_string(i) + ".map";
+        SaveVertexMap(file, *maps[i]);
+        written.push_back(file);
+      }
     }
     if (!out.ply.empty()) {
       SaveMesh(out.ply, mesh, SymmetryColors(mesh.V, mesh.F, result.vertex_map),
@@ -454,6 +489,9 @@ int RunDetect(const std::vector<std::string>& args) {
   out.fmap_c1 = p.Value("--out-fmap-c1", "");
   out.report = p.Value("--report", "");
   out.save_problems = p.Value("--save-problems", "");
+  out.map_all = p.Value("--out-map-all", "");
+  const bool has_max_symmetries = p.Has("--max-symmetries");
+  const int max_symmetries = p.Int("--max-symmetries", 1);
   const std::string out_dir = p.Value("--out-dir", "");
   const std::string list_file = p.Value("--list", "");
   const bool has_jobs = p.Has("--jobs");
@@ -497,6 +535,11 @@ int RunDetect(const std::vector<std::string>& args) {
     if (threads < 1) throw Error("--threads", "must be at least 1");
     options.num_threads = threads;
   }
+  if (has_max_symmetries) {
+    if (max_symmetries < 1 || max_symmetries > 16)
+      throw Error("--max-symmetries", "must be in [1, 16], got " + std::to_string(max_symmetries));
+    options.max_symmetries = max_symmetries;
+  }
   CheckDetectOptions(options);  // one line naming the bad field, before any work
   if (print) {
     std::cout << DetectOptionsToJson(options) << "\n";
@@ -517,7 +560,8 @@ int RunDetect(const std::vector<std::string>& args) {
                                       {"--out-fmap", &out.fmap},
                                       {"--out-fmap-c1", &out.fmap_c1},
                                       {"--report", &out.report},
-                                      {"--save-problems", &out.save_problems}})
+                                      {"--save-problems", &out.save_problems},
+                                      {"--out-map-all", &out.map_all}})
       if (!value->empty())
         throw UsageError(std::string("detect: ") + flag +
                          " names one file; with --out-dir every mesh gets DIR/<stem>.*");
@@ -532,6 +576,7 @@ int RunDetect(const std::vector<std::string>& args) {
   for (const std::string* o :
        {&out.map, &out.ply, &out.pairs, &out.fmap, &out.fmap_c1, &out.report})
     if (!o->empty()) CheckOutputPath(*o);
+  if (!out.map_all.empty()) CheckOutputDirectory(out.map_all);
   const std::string& path = pos[0];
   const OneResult r = DetectOne(path, load, options, out, !quiet, quiet);
   if (r.exit == kExitNoSymmetry)

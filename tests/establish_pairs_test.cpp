@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 #include <random>
+#include <string>
+
+#include "pcofm/error.h"
 
 namespace pcofm {
 namespace {
@@ -120,6 +124,162 @@ TEST(EstablishPairs, UnionDistortionFactorJoinsThePartialSymmetries) {
   o.union_distortion_factor = 1.1;  // the combined map exceeds 1.1 x the bound
   ASSERT_GT(both, 1.1 * o.max_mean_distortion);
   EXPECT_EQ(EstablishPairs(f.ids, f.G, f.agd, f.hks, f.wks, o).pairs.size(), 1u);
+}
+
+// A random near-symmetric invariant set: `pairs` mirrored point pairs and `plane` points
+// on the mirror plane (3D, Euclidean distances for geodesics, plus noise), with
+// descriptors equal on mirrored points up to noise. Points are shuffled.
+struct RandomSet {
+  std::vector<int> ids;
+  Eigen::MatrixXd G, hks, wks;
+  Eigen::VectorXd agd;
+  std::vector<int> truth;  // the mirror as indices into the set
+};
+
+RandomSet MakeRandomSet(int pairs, int plane, double noise, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> e(0.0, 1.0);
+  const int n = 2 * pairs + plane;
+  Eigen::MatrixXd P(n, 3), D(n, 4);
+  std::vector<int> mirror(n);
+  for (int p = 0; p < pairs; ++p) {
+    const Eigen::Vector3d x(0.2 + 0.8 * std::abs(u(rng)), u(rng), u(rng));
+    const Eigen::Vector4d d(1 + u(rng), 1 + u(rng), 1 + u(rng), 1 + u(rng));
+    P.row(2 * p) = x;
+    P.row(2 * p + 1) = Eigen::Vector3d(-x.x(), x.y(), x.z());
+    D.row(2 * p) = d;
+    D.row(2 * p + 1) = d;
+    mirror[2 * p] = 2 * p + 1;
+    mirror[2 * p + 1] = 2 * p;
+  }
+  for (int q = 2 * pairs; q < n; ++q) {
+    P.row(q) = Eigen::Vector3d(0, u(rng), u(rng));
+    D.row(q) = Eigen::Vector4d(1 + u(rng), 1 + u(rng), 1 + u(rng), 1 + u(rng));
+    mirror[q] = q;
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);  // order[new] = old
+  std::vector<int> where(n);
+  for (int i = 0; i < n; ++i) where[order[i]] = i;
+  RandomSet s;
+  s.G.resize(n, n);
+  s.hks.resize(n, 4);
+  s.agd.resize(n);
+  s.truth.resize(n);
+  for (int i = 0; i < n; ++i) {
+    s.ids.push_back(100 + i);
+    s.truth[i] = where[mirror[order[i]]];
+    s.hks.row(i) = D.row(order[i]).array() + noise * e(rng);
+    s.agd(i) = 1.0 + 0.1 * P.row(order[i]).norm() + noise * e(rng);
+    for (int j = 0; j < n; ++j) s.G(i, j) = (P.row(order[i]) - P.row(order[j])).norm();
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      s.G(i, j) = std::max(0.0, s.G(i, j) + noise * e(rng));
+      s.G(j, i) = s.G(i, j);
+    }
+  s.G /= s.G.maxCoeff();
+  s.wks = s.hks.array().square() + 0.5;
+  return s;
+}
+
+void ExpectSameScores(const std::vector<PointMapScore>& a, const std::vector<PointMapScore>& b,
+                      const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].image, b[i].image) << what << " " << i;
+    EXPECT_EQ(a[i].mean_distortion, b[i].mean_distortion) << what << " " << i;
+    EXPECT_EQ(a[i].max_distortion, b[i].max_distortion) << what << " " << i;
+    EXPECT_EQ(a[i].wks_difference, b[i].wks_difference) << what << " " << i;
+  }
+}
+
+// The branch and bound returns what scoring every map returns, field for field, on
+// every set small enough to enumerate: both selections, both map families, bounds
+// that admit few or many maps, exact and noisy symmetries.
+TEST(EstablishPairs, BranchAndBoundEqualsTheEnumeration) {
+  int compared = 0, with_pairs = 0;
+  for (int n = 2; n <= 9; ++n) {
+    for (unsigned seed = 1; seed <= (n == 9 ? 1u : 3u); ++seed) {
+      const int plane = static_cast<int>(seed % 3) % (n % 2 == 1 ? 2 : 3);
+      const int pairs = (n - plane) / 2;
+      const RandomSet s =
+          MakeRandomSet(pairs, n - 2 * pairs, seed == 2 ? 0.0 : 0.01, seed * 31 + n);
+      for (const bool involutions : {false, true}) {
+        for (const auto selection :
+             {PairSelection::kLargestInvolution, PairSelection::kUnionOfAmbiguous}) {
+          for (const double bound : {0.04, 0.15}) {
+            EstablishPairsOptions o;
+            o.involutions_only = involutions;
+            o.selection = selection;
+            o.max_mean_distortion = bound;
+            o.search = MapSearchMethod::kEnumerate;
+            const SymmetricPairs e = EstablishPairs(s.ids, s.G, s.agd, s.hks, s.wks, o);
+            o.search = MapSearchMethod::kBranchAndBound;
+            const SymmetricPairs b = EstablishPairs(s.ids, s.G, s.agd, s.hks, s.wks, o);
+            const std::string what = "n " + std::to_string(n) + " seed " + std::to_string(seed) +
+                                     (involutions ? " involutions" : " permutations") + " bound " +
+                                     std::to_string(bound);
+            EXPECT_EQ(b.pairs, e.pairs) << what;
+            EXPECT_EQ(b.stationary, e.stationary) << what;
+            EXPECT_EQ(b.involution, e.involution) << what;
+            EXPECT_EQ(b.selected.image, e.selected.image) << what;
+            EXPECT_EQ(b.selected.mean_distortion, e.selected.mean_distortion) << what;
+            EXPECT_EQ(b.maps_scored, e.maps_scored) << what;
+            EXPECT_EQ(b.thresholds.max_distortion, e.thresholds.max_distortion) << what;
+            EXPECT_EQ(b.thresholds.wks, e.thresholds.wks) << what;
+            ExpectSameScores(b.best_involutions, e.best_involutions, what + " best");
+            ExpectSameScores(b.ambiguous, e.ambiguous, what + " ambiguous");
+            EXPECT_FALSE(b.search_truncated);
+            EXPECT_GT(b.search_nodes, 0);
+            ++compared;
+            with_pairs += e.pairs.empty() ? 0 : 1;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 8 * (3 * 7 + 1));
+  EXPECT_GT(with_pairs, compared / 2);  // the comparisons are about real answers
+}
+
+// 24 extremities (11 mirrored pairs, 2 on the plane) are beyond any enumeration
+// (3.2e12 involutions); the search finds the whole mirror in a few thousand nodes,
+// and the threshold curve is sampled.
+TEST(EstablishPairs, TwentyFourPointsAreSearched) {
+  const RandomSet s = MakeRandomSet(11, 2, 0.003, 5);
+  const SymmetricPairs p = EstablishPairs(s.ids, s.G, s.agd, s.hks, s.wks);
+  EXPECT_FALSE(p.search_truncated);
+  EXPECT_LT(p.search_nodes, 1000000);
+  const int samples = EstablishPairsOptions().curve_samples;
+  EXPECT_GT(p.maps_scored, samples / 2);  // the sample (less identities) and the low end
+  EXPECT_EQ(p.selected.image, s.truth);
+  EXPECT_EQ(p.involution, s.truth);
+  EXPECT_EQ(p.pairs.size(), 11u);
+  std::vector<int> stationary = p.stationary, plane;
+  for (int i = 0; i < 24; ++i)
+    if (s.truth[i] == i) plane.push_back(s.ids[i]);
+  std::sort(stationary.begin(), stationary.end());
+  EXPECT_EQ(stationary, plane);
+  ASSERT_FALSE(p.best_involutions.empty());
+  EXPECT_EQ(p.best_involutions[0].image, s.truth);
+  // The ambiguous maps, searched below the sampled thresholds, hold the mirror.
+  EXPECT_TRUE(std::any_of(p.ambiguous.begin(), p.ambiguous.end(),
+                          [&](const PointMapScore& m) { return m.image == s.truth; }));
+  EXPECT_GT(p.thresholds.mean_distortion, 0.0);
+}
+
+TEST(EstablishPairs, ASearchCutShortSaysSo) {
+  const RandomSet s = MakeRandomSet(11, 2, 0.003, 5);
+  EstablishPairsOptions o;
+  o.search_node_limit = 50;
+  const SymmetricPairs p = EstablishPairs(s.ids, s.G, s.agd, s.hks, s.wks, o);
+  EXPECT_TRUE(p.search_truncated);
+  EXPECT_LE(p.search_nodes, 3 * 51);
+  o.search = MapSearchMethod::kEnumerate;  // 24 points cannot be enumerated: an error, not a hang
+  EXPECT_THROW(EstablishPairs(s.ids, s.G, s.agd, s.hks, s.wks, o), Error);
 }
 
 TEST(ScorePointMap, IdentityHasZeroDistortionAndAWrongMapDoesNot) {

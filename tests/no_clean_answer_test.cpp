@@ -73,6 +73,36 @@ double Agreement(const Mesh& m, const std::vector<int>& map, const std::vector<i
   return static_cast<double>(good) / static_cast<double>(map.size());
 }
 
+// A mirror of the vase (axis y) through the plane at angle t0 keeps y and the radius
+// and sends the angle t to 2 t0 - t, so t(T v) + t(v) is the same angle for every
+// vertex. kept: the fraction of vertices whose height and radius the map keeps (2% of
+// the diagonal); coherence: |mean of exp(i (t(T v) + t(v)))| (1: one mirror), and
+// two_t0 its angle.
+struct VaseMirror {
+  double kept = 0, coherence = 0, two_t0 = 0;
+};
+
+VaseMirror FitVaseMirror(const Mesh& m, const std::vector<int>& map) {
+  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  double cs = 0, sn = 0;
+  int kept = 0, counted = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    const Eigen::RowVector3d p = m.V.row(v), q = m.V.row(map[v]);
+    const double rp = std::hypot(p(0), p(2)), rq = std::hypot(q(0), q(2));
+    kept += std::abs(p(1) - q(1)) < 0.02 * diag && std::abs(rp - rq) < 0.02 * diag;
+    if (rp < 0.05 * diag) continue;  // the angle is noisy near the axis
+    const double a = std::atan2(p(2), p(0)) + std::atan2(q(2), q(0));
+    cs += std::cos(a);
+    sn += std::sin(a);
+    ++counted;
+  }
+  VaseMirror f;
+  f.kept = static_cast<double>(kept) / m.num_vertices();
+  if (counted > 0) f.coherence = std::hypot(cs, sn) / counted;
+  f.two_t0 = std::atan2(sn, cs);
+  return f;
+}
+
 void PrintTo(const Shape& s, std::ostream* os) { *os << s.kind; }
 
 class NoCleanAnswer : public ::testing::TestWithParam<Shape> {};
@@ -116,22 +146,9 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
     // angle t to 2 t0 - t, so t(T v) + t(v) is the same angle for every vertex.
     if (status == 0) {
       EXPECT_GT(reversal, 0.9);
-      const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
-      double cs = 0, sn = 0;
-      int kept = 0, counted = 0;
-      for (int v = 0; v < m.num_vertices(); ++v) {
-        const Eigen::RowVector3d p = m.V.row(v), q = m.V.row(map[v]);
-        const double rp = std::hypot(p(0), p(2)), rq = std::hypot(q(0), q(2));
-        kept += std::abs(p(1) - q(1)) < 0.02 * diag && std::abs(rp - rq) < 0.02 * diag;
-        if (rp < 0.05 * diag) continue;  // the angle is noisy near the axis
-        const double a = std::atan2(p(2), p(0)) + std::atan2(q(2), q(0));
-        cs += std::cos(a);
-        sn += std::sin(a);
-        ++counted;
-      }
-      EXPECT_GT(static_cast<double>(kept) / m.num_vertices(), 0.9);
-      ASSERT_GT(counted, 0);
-      EXPECT_GT(std::hypot(cs, sn) / counted, 0.9) << "the angles do not fit one mirror";
+      const VaseMirror fit = FitVaseMirror(m, map);
+      EXPECT_GT(fit.kept, 0.9);
+      EXPECT_GT(fit.coherence, 0.9) << "the angles do not fit one mirror";
     }
     return;
   }
@@ -160,6 +177,71 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
     EXPECT_GT(reversal, 0.9);
   } else {
     EXPECT_LT(confidence, 0.5);
+  }
+}
+
+// --max-symmetries (issue 15): the table's two mirrors are both returned, each a true
+// mirror, and nothing else (the half-turn keeps orientation); the vase returns several
+// mirrors, each a true one, through different planes. The first is --out-map's map.
+TEST(SeveralSymmetries, TableHasTwoMirrorsAndTheVaseSeveral) {
+  testing::TempDir dir;
+  const std::string cli = PCOFM_CLI;
+  for (const std::string kind : {"table", "vase"}) {
+    const std::string mesh = dir.File(kind + ".off"), report = dir.File(kind + ".json");
+    const std::string x_map = dir.File(kind + ".x.map"), y_map = dir.File(kind + ".y.map");
+    const std::string all = dir.File(kind + ".all"), first = dir.File(kind + ".map");
+    std::string err;
+    ASSERT_EQ(testing::RunCommand(cli + " make-shape " + kind + " --quiet --vertices 1500 --out " +
+                                      mesh + " --out-map " + x_map +
+                                      (kind == "table" ? " --out-map-y " + y_map : ""),
+                                  nullptr, &err),
+              0)
+        << err;
+    const int status =
+        testing::RunCommand(cli + " detect " + mesh + " --quiet --max-symmetries 3 --report " +
+                                report + " --out-map " + first + " --out-map-all " + all,
+                            nullptr, &err);
+    ASSERT_EQ(status, 0) << err;
+    const nlohmann::json r = nlohmann::json::parse(testing::ReadFile(report));
+    const nlohmann::json& list = r.at("symmetries");
+    const Mesh m = LoadMesh(mesh);
+    ASSERT_GE(list.size(), 2u) << kind;
+    ASSERT_LE(list.size(), 3u) << kind;
+    EXPECT_GE(r.at("candidates_tried").get<int>(), static_cast<int>(list.size()));
+    EXPECT_EQ(testing::ReadFile(first), testing::ReadFile(all + "/symmetry_0.map"));
+    std::vector<std::vector<int>> maps;
+    for (size_t i = 0; i < list.size(); ++i) {
+      maps.push_back(ReadMap(all + "/symmetry_" + std::to_string(i) + ".map"));
+      EXPECT_TRUE(list[i].at("reliable").get<bool>()) << kind << " " << i;
+      if (i > 0) {
+        EXPECT_LE(list[i].at("confidence").get<double>(),
+                  list[i - 1].at("confidence").get<double>());
+      }
+      EXPECT_GT(OrientationReversal(m, maps[i]), 0.9) << kind << " " << i;
+    }
+    if (kind == "table") {
+      ASSERT_EQ(list.size(), 2u);  // the half-turn is not a reflection
+      const std::vector<int> x = ReadMap(x_map), y = ReadMap(y_map);
+      const double a0x = Agreement(m, maps[0], x), a0y = Agreement(m, maps[0], y);
+      const double a1x = Agreement(m, maps[1], x), a1y = Agreement(m, maps[1], y);
+      std::printf("table: map 0 agrees with x %.3f y %.3f; map 1 with x %.3f y %.3f\n", a0x, a0y,
+                  a1x, a1y);
+      EXPECT_GT(std::min(std::max(a0x, a1x), std::max(a0y, a1y)), 0.85) << "both mirrors";
+      EXPECT_GT(std::max(std::min(a0x, a1y), std::min(a0y, a1x)), 0.85) << "one each";
+    } else {
+      std::vector<double> angles;
+      for (const auto& map : maps) {
+        const VaseMirror fit = FitVaseMirror(m, map);
+        EXPECT_GT(fit.kept, 0.9);
+        EXPECT_GT(fit.coherence, 0.9);
+        angles.push_back(fit.two_t0);
+      }
+      // Different planes: 2 t0 differ (mod 2 pi) by more than 0.2 rad between any two.
+      for (size_t i = 0; i < angles.size(); ++i)
+        for (size_t j = i + 1; j < angles.size(); ++j)
+          EXPECT_GT(std::abs(std::remainder(angles[i] - angles[j], 2 * M_PI)), 0.2)
+              << "vase mirrors " << i << " and " << j << " are the same plane";
+    }
   }
 }
 

@@ -175,8 +175,8 @@ TEST(DetectSymmetry, BentHumanoidAbove95Percent) {
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
 }
 
-// Eight arms (shapes.h): the nine-point invariant set holds the eight tips and the
-// mantle, and the map is right everywhere.
+// Eight arms (shapes.h): the invariant set holds the eight tips and the mantle, and
+// the map is right everywhere.
 TEST(DetectSymmetry, BentOctopusAbove95Percent) {
   const Fixture& f = ManyLimbed("octopus");
   const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());
@@ -184,9 +184,9 @@ TEST(DetectSymmetry, BentOctopusAbove95Percent) {
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
 }
 
-// Ten extremities, one more than the invariant set holds, and three legs a side of
-// one length: the mirror is found (a wrong reflection or a rotation of the legs
-// scores far lower), but not yet everywhere (docs/RESULTS.md, generated shapes).
+// Twelve extremities, ten of them far enough apart to be invariant points, and three
+// legs a side of one length: the mirror is found (a wrong reflection or a rotation of
+// the legs scores far lower), but not yet everywhere (docs/shapes.md).
 TEST(DetectSymmetry, BentInsectFindsTheMirror) {
   const Fixture& f = ManyLimbed("insect");
   const SymmetryResult r = DetectSymmetry(f.prepared, SmallOptions());

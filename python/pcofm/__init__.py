@@ -230,7 +230,9 @@ def detect_symmetry(V, F=None, options=None, progress=None, input_path="", **key
 
     Returns a :class:`SymmetryResult`: vertex_map, functional_map (C2), C1,
     pairs, stationary, voted_pairs, invariant_set, confidence, reliable, path,
-    timings, report (dict).
+    timings, report (dict); with ``max_symmetries=N`` (N > 1) also symmetries:
+    up to N distinct reflections, most confident first (dicts with vertex_map,
+    functional_map, confidence, ...).
     """
     text = _options_text(options, keywords)
     if isinstance(V, PreparedShape):

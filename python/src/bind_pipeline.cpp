@@ -203,6 +203,28 @@ void BindPipeline(py::module_& m) {
       .def_property_readonly("involution_rate",
                              [](const Result& r) { return r.result.involution_rate; })
       .def_property_readonly("distortion", [](const Result& r) { return r.result.distortion; })
+      .def_property_readonly(
+          "symmetries",
+          [](const Result& r) {
+            py::list out;
+            for (const FoundSymmetry& f : r.result.symmetries) {
+              py::dict d;
+              d["source"] = f.source;
+              d["vertex_map"] = ToNumpy(f.vertex_map);
+              d["functional_map"] = ToNumpy(f.C);
+              d["pairs"] = ToNumpy(f.pairs);
+              d["confidence"] = f.confidence;
+              d["reliable"] = f.reliable;
+              d["involution_rate"] = f.involution_rate;
+              d["distortion"] = f.distortion;
+              d["orientation_reversal"] = f.orientation_reversal;
+              out.append(d);
+            }
+            return out;
+          },
+          "max_symmetries > 1: the distinct reflections found, most confident first, as "
+          "dicts (source, vertex_map, functional_map, pairs, confidence, reliable, "
+          "involution_rate, distortion, orientation_reversal); [] otherwise.")
       .def_property_readonly("max_geodesic_distance",
                              [](const Result& r) { return r.result.max_geodesic_distance; })
       .def_property_readonly("timings",

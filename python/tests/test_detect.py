@@ -109,3 +109,24 @@ def test_paper_options_are_the_papers_and_round_trip():
     assert ranges["voting.vote_fraction"] == "in [0, 1]"
     with pytest.raises(pcofm.Error, match="voting.vote_fraction"):
         pcofm.default_options({"voting": {"vote_fraction": 2}})
+
+
+def test_several_symmetries_of_a_table():
+    """max_symmetries: a table has two mirrors (x and y); both come back, most
+    confident first, and the first is the result's own map."""
+    table = pcofm.make_shape("table", target_vertices=1500)
+    V, F = table["V"], table["F"]
+    result = pcofm.detect_symmetry(V, F, max_symmetries=3)
+    found = result.symmetries
+    assert len(found) == 2  # the half-turn keeps orientation: not a reflection
+    assert np.array_equal(found[0]["vertex_map"], result.vertex_map)
+    assert found[0]["confidence"] >= found[1]["confidence"]
+    for s in found:
+        assert s["reliable"] and s["orientation_reversal"] > 0.9
+        assert s["functional_map"].shape == result.functional_map.shape
+    x, y = table["symmetry"], table["symmetry_y"]
+    close = [[fraction_close(V, F, s["vertex_map"], t) for t in (x, y)] for s in found]
+    assert max(close[0][0], close[1][0]) > 0.85 and max(close[0][1], close[1][1]) > 0.85
+    assert result.report["symmetries"][1]["source"] == found[1]["source"]
+    # One answer by default: no list.
+    assert pcofm.detect_symmetry(V, F).symmetries == []

@@ -310,6 +310,14 @@ SolveRecord SymmetryDetector::OptimizeC2(const InitialConstraints& c, const Vote
 // whose induced map, refined by a small ZoomOut on the AGD sources, is the least
 // distorted non-trivial involution; then SampledZoomOut to basis.k.
 Eigen::MatrixXd SymmetryDetector::FallbackStart(double* best_score) const {
+  std::vector<double> scores;
+  std::vector<Eigen::MatrixXd> starts = FallbackStarts(1, &scores);
+  *best_score = scores.empty() ? std::numeric_limits<double>::infinity() : scores[0];
+  return starts.empty() ? Eigen::MatrixXd() : std::move(starts[0]);
+}
+
+std::vector<Eigen::MatrixXd> SymmetryDetector::FallbackStarts(int count,
+                                                              std::vector<double>* scores) const {
   const PreparedShape& ctx = *shape_;
   const int m_patterns = 8, k_end = 20;
   const std::vector<int>& S = ctx.agd.sources;
@@ -318,8 +326,12 @@ Eigen::MatrixXd SymmetryDetector::FallbackStart(double* best_score) const {
   Eigen::MatrixXd phiS(ns, kmax);
   for (int i = 0; i < ns; ++i) phiS.row(i) = ctx.basis.eigenvectors.row(S[i]).leftCols(kmax);
   const int m = std::min(m_patterns, kmax - 1);
-  Eigen::MatrixXd best;
-  *best_score = std::numeric_limits<double>::infinity();
+  struct Candidate {
+    double score;
+    int pattern;
+    Eigen::MatrixXd C;
+  };
+  std::vector<Candidate> best;  // the `count` lowest scores, by (score, pattern)
   for (int pattern = 1; pattern < (1 << m); ++pattern) {
     Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m + 1, m + 1);
     for (int j = 0; j < m; ++j)
@@ -338,17 +350,24 @@ Eigen::MatrixXd SymmetryDetector::FallbackStart(double* best_score) const {
     if (SourceDisplacement(ctx.agd, verts, ctx.max_geodesic_distance) < 0.05)
       continue;  // ~ the identity
     const double score = SourceDistortion(ctx.agd, verts, ctx.max_geodesic_distance);
-    if (score < *best_score) {
-      *best_score = score;
-      best = C;
-    }
+    if (!(score < std::numeric_limits<double>::infinity())) continue;
+    if (static_cast<int>(best.size()) == count && !(score < best.back().score)) continue;
+    auto at = std::upper_bound(best.begin(), best.end(), score,
+                               [](double s, const Candidate& c) { return s < c.score; });
+    best.insert(at, Candidate{score, pattern, std::move(C)});
+    if (static_cast<int>(best.size()) > count) best.pop_back();
   }
-  if (best.size() == 0) return best;
   const int k = ctx.basis.k();
-  return SampledZoomOut(
-      best, ctx.basis,
-      std::min(k, std::max(options_.zoomout_start_k, static_cast<int>(best.rows()))),
-      ZoomOutOptionsOf(options_));
+  std::vector<Eigen::MatrixXd> out;
+  if (scores != nullptr) scores->clear();
+  for (const Candidate& c : best) {
+    out.push_back(SampledZoomOut(
+        c.C, ctx.basis,
+        std::min(k, std::max(options_.zoomout_start_k, static_cast<int>(c.C.rows()))),
+        ZoomOutOptionsOf(options_)));
+    if (scores != nullptr) scores->push_back(c.score);
+  }
+  return out;
 }
 
 Eigen::MatrixXd SymmetryDetector::RefineZoomOut(const Eigen::MatrixXd& C) const {

@@ -4,9 +4,15 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
+#include <random>
+#include <string>
+
+#include <glog/logging.h>
 
 #include "pcofm/error.h"
+#include "pcofm/parallel.h"
 
 namespace pcofm {
 namespace {
@@ -55,6 +61,250 @@ void ForEachMap(int n, bool involutions_only,
     used[i] = false;
   };
   rec(0);
+}
+
+// The pairwise tables of one invariant set: scoring a map is table look-ups.
+struct Tables {
+  int n = 0;
+  int pairs_count = 0;
+  const Eigen::MatrixXd* g = nullptr;  // n x n normalised geodesics
+  Eigen::MatrixXd agd, hks, wks;       // n x n descriptor differences
+};
+
+Tables MakeTables(const Eigen::MatrixXd& geodesic, const Eigen::VectorXd& agd,
+                  const Eigen::MatrixXd& hks, const Eigen::MatrixXd& wks) {
+  Tables t;
+  t.n = static_cast<int>(geodesic.rows());
+  t.pairs_count = t.n * (t.n - 1) / 2;
+  t.g = &geodesic;
+  t.agd.resize(t.n, t.n);
+  t.hks.resize(t.n, t.n);
+  t.wks.resize(t.n, t.n);
+  for (int i = 0; i < t.n; ++i)
+    for (int j = 0; j < t.n; ++j) {
+      const double a = std::max(std::abs(agd(i)), std::abs(agd(j)));
+      t.agd(i, j) = a > 0 ? std::abs(agd(i) - agd(j)) / a : 0.0;
+      t.hks(i, j) = DescriptorDifference(hks.row(i).transpose(), hks.row(j).transpose());
+      t.wks(i, j) = DescriptorDifference(wks.row(i).transpose(), wks.row(j).transpose());
+    }
+  return t;
+}
+
+struct Measures {
+  double dmax = 0, dmean = 0, agd = 0, hks = 0, wks = 0;
+};
+
+// The five measures of one map. Every path sums in this order, so one map gets the
+// same bits whether it was enumerated, searched or sampled.
+template <class Image>
+Measures Score(const Tables& t, const Image& image) {
+  const Eigen::MatrixXd& g = *t.g;
+  Measures m;
+  double sum = 0;
+  for (int i = 0; i < t.n; ++i) {
+    const int ti = image[i];
+    for (int j = i + 1; j < t.n; ++j) {
+      const double d = std::abs(g(i, j) - g(ti, image[j]));
+      m.dmax = std::max(m.dmax, d);
+      sum += d;
+    }
+    m.agd += t.agd(i, ti);
+    m.hks += t.hks(i, ti);
+    m.wks += t.wks(i, ti);
+  }
+  m.dmean = t.pairs_count ? sum / t.pairs_count : 0.0;
+  m.agd /= t.n;
+  m.hks /= t.n;
+  m.wks /= t.n;
+  return m;
+}
+
+template <class Image>
+PointMapScore ToScore(int n, const Image& image, const Measures& m) {
+  PointMapScore s;
+  s.image.assign(image.begin(), image.begin() + n);
+  s.max_distortion = m.dmax;
+  s.mean_distortion = m.dmean;
+  s.agd_difference = m.agd;
+  s.hks_difference = m.hks;
+  s.wks_difference = m.wks;
+  return s;
+}
+
+bool Bad(const Measures& m, const PairThresholds& t) {
+  return m.dmax > t.max_distortion || m.dmean > t.mean_distortion ||
+         (m.agd > t.agd && m.hks > t.hks && m.wks > t.wks);
+}
+
+bool ByDistortion(const PointMapScore& a, const PointMapScore& b) {
+  if (a.mean_distortion != b.mean_distortion) return a.mean_distortion < b.mean_distortion;
+  return a.image < b.image;
+}
+
+// n! or the number of involutions of n points (a(n) = a(n-1) + (n-1) a(n-2)).
+double MapCount(int n, bool involutions_only) {
+  double a = 1, b = 1;  // a(i-1), a(i)
+  for (int i = 2; i <= n; ++i) {
+    const double c = involutions_only ? b + (i - 1) * a : b * i;
+    a = b;
+    b = c;
+  }
+  return b;
+}
+
+// Depth-first branch and bound over the maps of the invariant set (all permutations, or
+// involutions only). A map's distortion sum, sum_{i<j} |g_ij - g_T(i)T(j)|, only grows
+// as points are assigned (every term is >= 0). At a node, cost(u, w) is the sum of the
+// terms between an unassigned point u and the assigned ones if T(u) = w; the terms of
+// different u are disjoint, so partial + sum_u min_w cost(u, w) bounds every completion
+// from below, and the branch is cut when that exceeds the budget (or when some u has no
+// image left whose every term is within max_term). Children are tried cheapest first
+// and the budget is re-read at every node, so a caller collecting the best maps can
+// tighten it as it goes.
+class MapSearch {
+ public:
+  MapSearch(const Eigen::MatrixXd& g, bool involutions_only, long long node_limit)
+      : g_(g), n_(static_cast<int>(g.rows())), involutions_(involutions_only), limit_(node_limit) {}
+
+  void Run(double max_term, std::function<double()> budget,
+           std::function<void(const std::vector<int>&)> visit) {
+    max_term_ = max_term * (1 + 1e-9) + 1e-12;  // partial sums round differently
+    budget_ = std::move(budget);
+    visit_ = std::move(visit);
+    image_.assign(n_, -1);
+    used_.assign(n_, false);
+    cost_.assign(n_ + 1, Eigen::MatrixXd::Zero(n_, n_));
+    children_.resize(n_ + 1);
+    Descend(0, 0, 0.0);
+  }
+  long long nodes() const { return nodes_; }
+  bool truncated() const { return truncated_; }
+
+ private:
+  struct Child {
+    int v;
+    double cost;
+  };
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  bool Exceeds(double value) const { return value > budget_() * (1 + 1e-9) + 1e-12; }
+  // May u (unassigned) take the image w?
+  bool Available(int u, int w) const {
+    return involutions_ ? (w == u || image_[w] < 0) : !used_[w];
+  }
+
+  // cost_[depth + 1] from cost_[depth] after T(i) = v (and T(v) = i for a pair).
+  void Update(int depth, int i, int v) {
+    const Eigen::MatrixXd& c = cost_[depth];
+    Eigen::MatrixXd& next = cost_[depth + 1];
+    const bool pair = involutions_ && v != i;
+    for (int u = 0; u < n_; ++u) {
+      if (image_[u] >= 0) continue;
+      for (int w = 0; w < n_; ++w) {
+        double x = c(u, w);
+        if (x < kInf) {
+          const double d = std::abs(g_(u, i) - g_(w, v));
+          const double e = pair ? std::abs(g_(u, v) - g_(w, i)) : 0.0;
+          x = d > max_term_ || e > max_term_ ? kInf : x + d + e;
+        }
+        next(u, w) = x;
+      }
+    }
+  }
+
+  void Descend(int from, int depth, double partial) {
+    if (truncated_) return;
+    if (++nodes_ > limit_) {
+      truncated_ = true;
+      return;
+    }
+    int i = from;
+    while (i < n_ && image_[i] >= 0) ++i;
+    if (i == n_) {
+      visit_(image_);
+      return;
+    }
+    const Eigen::MatrixXd& c = cost_[depth];
+    double bound = partial;
+    for (int u = i; u < n_; ++u) {
+      if (image_[u] >= 0) continue;
+      double best = kInf;
+      for (int w = 0; w < n_; ++w)
+        if (Available(u, w)) best = std::min(best, c(u, w));
+      if (best == kInf) return;
+      bound += best;
+    }
+    if (Exceeds(bound)) return;
+    std::vector<Child>& children = children_[depth];
+    children.clear();
+    for (int v = 0; v < n_; ++v) {
+      if (!Available(i, v) || (involutions_ && v < i)) continue;
+      double cost = c(i, v);
+      if (involutions_ && v != i) {
+        const double d = std::abs(g_(i, v) - g_(v, i));
+        cost = d > max_term_ ? kInf : cost + c(v, i) + d;
+      }
+      if (cost < kInf) children.push_back({v, cost});
+    }
+    std::sort(children.begin(), children.end(), [](const Child& a, const Child& b) {
+      return a.cost < b.cost || (a.cost == b.cost && a.v < b.v);
+    });
+    for (const auto& [v, cost] : children) {
+      if (Exceeds(partial + cost)) break;
+      const bool pair = involutions_ && v != i;
+      image_[i] = v;
+      used_[v] = true;
+      if (pair) {
+        image_[v] = i;
+        used_[i] = true;
+      }
+      Update(depth, i, v);
+      Descend(i + 1, depth + 1, partial + cost);
+      if (pair) {
+        image_[v] = -1;
+        used_[i] = false;
+      }
+      image_[i] = -1;
+      used_[v] = false;
+      if (truncated_) return;
+    }
+  }
+
+  const Eigen::MatrixXd& g_;
+  const int n_;
+  const bool involutions_;
+  const long long limit_;
+  double max_term_ = 0;
+  std::function<double()> budget_;
+  std::function<void(const std::vector<int>&)> visit_;
+  std::vector<int> image_;
+  std::vector<bool> used_;
+  std::vector<Eigen::MatrixXd> cost_;  // per depth, n x n
+  std::vector<std::vector<Child>> children_;
+  long long nodes_ = 0;
+  bool truncated_ = false;
+};
+
+// A random map for the sampled threshold curve: a permutation, or an involution that
+// pairs consecutive points of a random order with probability 1/2.
+std::vector<int> RandomMap(int n, bool involutions_only, std::mt19937& rng) {
+  std::vector<int> order(n), image(n);
+  std::iota(order.begin(), order.end(), 0);
+  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng() % (i + 1)]);
+  if (!involutions_only) {
+    for (int i = 0; i < n; ++i) image[i] = order[i];
+    return image;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (i + 1 < n && (rng() & 1u)) {
+      image[order[i]] = order[i + 1];
+      image[order[i + 1]] = order[i];
+      ++i;
+    } else {
+      image[order[i]] = order[i];
+    }
+  }
+  return image;
 }
 
 }  // namespace
@@ -155,6 +405,7 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
     throw Error("geodesic", "must be n x n for n invariant points");
   if (agd.size() != n || hks.rows() != n || wks.rows() != n)
     throw Error("descriptors", "must have one row per invariant point");
+  if (!geodesic.allFinite()) throw Error("geodesic", "has non-finite entries");
   SymmetricPairs out;
   out.involution.resize(n);
   std::iota(out.involution.begin(), out.involution.end(), 0);
@@ -162,106 +413,134 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
     out.stationary = points;
     return out;
   }
-
-  // Pairwise descriptor differences, so that scoring a map is table look-ups.
-  Eigen::MatrixXd dagd(n, n), dhks(n, n), dwks(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double a = std::max(std::abs(agd(i)), std::abs(agd(j)));
-      dagd(i, j) = a > 0 ? std::abs(agd(i) - agd(j)) / a : 0.0;
-      dhks(i, j) = DescriptorDifference(hks.row(i).transpose(), hks.row(j).transpose());
-      dwks(i, j) = DescriptorDifference(wks.row(i).transpose(), wks.row(j).transpose());
-    }
-
-  out.hks_difference = dhks;
-  out.wks_difference = dwks;
+  const Tables tab = MakeTables(geodesic, agd, hks, wks);
+  out.hks_difference = tab.hks;
+  out.wks_difference = tab.wks;
   out.geodesic = geodesic;
+  const bool invol = options.involutions_only || n > options.max_points;
+  const bool search = options.search == MapSearchMethod::kBranchAndBound;
+  constexpr int kMaxEnumerated = 16;
+  const bool enumerate = !search || MapCount(n, invol) <= options.curve_enumeration_limit;
+  if (enumerate && n > kMaxEnumerated)
+    throw Error("invariant set", std::to_string(n) + " points are too many to enumerate (at most " +
+                                     std::to_string(kMaxEnumerated) + ")");
+  const int pairs_count = tab.pairs_count;
+  constexpr size_t kBestInvolutions = 8;
+  PairThresholds& t = out.thresholds;
+
+  // Fig. 6: the thresholds come from the sorted curve of every map's measures. Small
+  // sets enumerate every map (the paper); the identity is left out of the curves (its
+  // exact zeros would be the first jump).
   struct Row {
-    std::array<signed char, 16> image;
-    double dmax, dmean, agd, hks, wks;
+    std::array<signed char, kMaxEnumerated> image;
+    Measures m;
   };
   std::vector<Row> rows;
-  const bool invol = options.involutions_only || n > options.max_points;
-  if (n > 16) throw Error("invariant set", "more than 16 points");
-  const int pairs_count = n * (n - 1) / 2;
-  ForEachMap(n, invol, [&](const std::vector<int>& image) {
-    Row r{};
-    for (int i = 0; i < n; ++i) r.image[i] = static_cast<signed char>(image[i]);
-    double mx = 0, sum = 0;
-    for (int i = 0; i < n; ++i) {
-      const int ti = image[i];
-      for (int j = i + 1; j < n; ++j) {
-        const double d = std::abs(geodesic(i, j) - geodesic(ti, image[j]));
-        mx = std::max(mx, d);
-        sum += d;
-      }
-      r.agd += dagd(i, ti);
-      r.hks += dhks(i, ti);
-      r.wks += dwks(i, ti);
-    }
-    r.dmax = mx;
-    r.dmean = sum / pairs_count;
-    r.agd /= n;
-    r.hks /= n;
-    r.wks /= n;
-    rows.push_back(r);
-  });
-  out.maps_scored = static_cast<long long>(rows.size());
-
-  // The identity scores exactly zero on every measure; left in, its gap to the
-  // next map would be "the first jump" and nothing else would ever pass. The
-  // curve is made of the other maps.
-  auto is_identity = [n](const Row& r) {
+  auto thresholds_of = [&](const std::vector<Measures>& curve) {
+    // Five independent sorts of up to 9! values: one per thread.
+    const std::array<double Measures::*, 5> fields = {
+        &Measures::dmax, &Measures::dmean, &Measures::agd, &Measures::hks, &Measures::wks};
+    const std::array<double*, 5> targets = {&t.max_distortion, &t.mean_distortion, &t.agd, &t.hks,
+                                            &t.wks};
+    ParallelFor(5, [&](int c) {
+      std::vector<double> v;
+      v.reserve(curve.size());
+      for (const auto& m : curve) v.push_back(m.*fields[c]);
+      *targets[c] = AutomaticThreshold(std::move(v), options.threshold);
+    });
+  };
+  auto is_identity = [n](const auto& image) {
     for (int i = 0; i < n; ++i)
-      if (r.image[i] != i) return false;
+      if (image[i] != i) return false;
     return true;
   };
-  auto column = [&](double Row::*field) {
-    std::vector<double> v;
-    v.reserve(rows.size());
+  if (enumerate) {
+    rows.reserve(static_cast<size_t>(MapCount(n, invol)));
+    ForEachMap(n, invol, [&](const std::vector<int>& image) {
+      Row r{};
+      for (int i = 0; i < n; ++i) r.image[i] = static_cast<signed char>(image[i]);
+      r.m = Score(tab, r.image);
+      rows.push_back(r);
+    });
+    out.maps_scored = static_cast<long long>(rows.size());
+    std::vector<Measures> curve;
+    curve.reserve(rows.size());
     for (const auto& r : rows)
-      if (!is_identity(r)) v.push_back(r.*field);
-    return AutomaticThreshold(std::move(v), options.threshold);
-  };
-  PairThresholds& t = out.thresholds;
-  t.max_distortion = column(&Row::dmax);
-  t.mean_distortion = column(&Row::dmean);
-  t.agd = column(&Row::agd);
-  t.hks = column(&Row::hks);
-  t.wks = column(&Row::wks);
-
-  auto to_score = [&](const Row& r) {
-    PointMapScore s;
-    s.image.assign(r.image.begin(), r.image.begin() + n);
-    s.max_distortion = r.dmax;
-    s.mean_distortion = r.dmean;
-    s.agd_difference = r.agd;
-    s.hks_difference = r.hks;
-    s.wks_difference = r.wks;
-    return s;
-  };
-  for (const auto& r : rows) {
-    const bool bad = r.dmax > t.max_distortion || r.dmean > t.mean_distortion ||
-                     (r.agd > t.agd && r.hks > t.hks && r.wks > t.wks);
-    if (!bad) out.ambiguous.push_back(to_score(r));
+      if (!is_identity(r.image)) curve.push_back(r.m);
+    thresholds_of(curve);
+    for (const auto& r : rows)
+      if (!Bad(r.m, t)) out.ambiguous.push_back(ToScore(n, r.image, r.m));
   }
-  auto by_distortion = [](const PointMapScore& a, const PointMapScore& b) {
-    if (a.mean_distortion != b.mean_distortion) return a.mean_distortion < b.mean_distortion;
-    return a.image < b.image;
-  };
-  std::sort(out.ambiguous.begin(), out.ambiguous.end(), by_distortion);
 
-  // Hypotheses for later verification: the best non-identity involutions.
-  {
-    std::vector<PointMapScore> inv;
+  // The maps within the D_iso bound (the selection below draws on them) and the best
+  // non-identity involutions (hypotheses for later verification).
+  std::vector<PointMapScore> bounded;
+  std::vector<PointMapScore>& best = out.best_involutions;
+  auto offer_best = [&](PointMapScore s) {
+    if (best.size() == kBestInvolutions && !ByDistortion(s, best.back())) return;
+    best.insert(std::upper_bound(best.begin(), best.end(), s, ByDistortion), std::move(s));
+    if (best.size() > kBestInvolutions) best.pop_back();
+  };
+  if (!search) {
     for (const auto& r : rows) {
-      PointMapScore s = to_score(r);
-      if (!s.is_identity() && s.is_involution()) inv.push_back(std::move(s));
+      if (r.m.dmean <= options.max_mean_distortion) bounded.push_back(ToScore(n, r.image, r.m));
+      if (!is_identity(r.image)) {
+        PointMapScore s = ToScore(n, r.image, r.m);
+        if (s.is_involution()) offer_best(std::move(s));
+      }
     }
-    std::sort(inv.begin(), inv.end(), by_distortion);
-    if (inv.size() > 8) inv.resize(8);
-    out.best_involutions = std::move(inv);
+  } else {
+    const double inf = std::numeric_limits<double>::infinity();
+    MapSearch within(geodesic, invol, options.search_node_limit);
+    within.Run(
+        inf, [&] { return options.max_mean_distortion * pairs_count; },
+        [&](const std::vector<int>& image) {
+          const Measures m = Score(tab, image);
+          if (m.dmean <= options.max_mean_distortion) bounded.push_back(ToScore(n, image, m));
+        });
+    MapSearch involutions(geodesic, true, options.search_node_limit);
+    involutions.Run(
+        inf,
+        [&] {
+          return best.size() < kBestInvolutions ? inf : best.back().mean_distortion * pairs_count;
+        },
+        [&](const std::vector<int>& image) {
+          if (!is_identity(image)) offer_best(ToScore(n, image, Score(tab, image)));
+        });
+    out.search_nodes = within.nodes() + involutions.nodes();
+    out.search_truncated = within.truncated() || involutions.truncated();
   }
+  std::sort(bounded.begin(), bounded.end(), ByDistortion);
+
+  if (!enumerate) {
+    // Too many maps to enumerate: the curve is a fixed random sample of maps plus the
+    // low end the sample would miss (the bounded maps and the best involutions), and
+    // the ambiguous maps are searched below the thresholds it gives.
+    std::mt19937 rng(1);
+    std::vector<Measures> curve;
+    for (int s = 0; s < options.curve_samples; ++s) {
+      const std::vector<int> image = RandomMap(n, invol, rng);
+      if (!is_identity(image)) curve.push_back(Score(tab, image));
+    }
+    for (const auto* list : {&bounded, &best})
+      for (const auto& s : *list)
+        if (!s.is_identity()) curve.push_back(Score(tab, s.image));
+    out.maps_scored = static_cast<long long>(curve.size());
+    thresholds_of(curve);
+    MapSearch ambiguous(geodesic, invol, options.search_node_limit);
+    ambiguous.Run(
+        t.max_distortion, [&] { return t.mean_distortion * pairs_count; },
+        [&](const std::vector<int>& image) {
+          const Measures m = Score(tab, image);
+          if (!Bad(m, t)) out.ambiguous.push_back(ToScore(n, image, m));
+        });
+    out.search_nodes += ambiguous.nodes();
+    out.search_truncated = out.search_truncated || ambiguous.truncated();
+  }
+  std::sort(out.ambiguous.begin(), out.ambiguous.end(), ByDistortion);
+  if (out.search_truncated)
+    LOG(WARNING) << "EstablishPairs: the search of " << n << " points stopped at "
+                 << options.search_node_limit << " nodes; P1 may miss pairs";
 
   std::vector<int>& inv = out.involution;
   std::vector<bool> claimed(n, false);
@@ -271,29 +550,24 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
     // distortion breaks ties. Partial symmetries (one leg pair swapped) are
     // near-isometries of the extremities too, often with less distortion than
     // the full symmetry under deformation, so distortion alone cannot choose.
-    bool found = false;
     int best_pairs = 0;
-    for (const auto& r : rows) {
-      if (r.dmean > options.max_mean_distortion) continue;
+    for (const auto& s : bounded) {  // by distortion: the first of a size wins
+      if (!s.is_involution()) continue;
       int pairs = 0;
       bool ok = true;
       for (int i = 0; i < n && ok; ++i) {
-        const int j = r.image[i];
-        if (r.image[j] != i) ok = false;  // not an involution
+        const int j = s.image[i];
         if (j > i) {
           ++pairs;
-          if (!SimilarPair(dwks, i, j, options)) ok = false;
+          if (!SimilarPair(tab.wks, i, j, options)) ok = false;
         }
       }
-      if (!ok || pairs == 0) continue;
-      if (!found || pairs > best_pairs ||
-          (pairs == best_pairs && r.dmean < out.selected.mean_distortion)) {
-        out.selected = to_score(r);
-        found = true;
+      if (ok && pairs > best_pairs) {
+        out.selected = s;
         best_pairs = pairs;
       }
     }
-    if (found) {
+    if (best_pairs > 0) {
       for (int i = 0; i < n; ++i) {
         const int j = out.selected.image[i];
         if (j <= i) continue;
@@ -305,8 +579,8 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
       // Extension: under deformation the full symmetry can exceed the bound while
       // each of its partial symmetries stays below it (TOSCA cat3: swapping the
       // front legs 0.032, the hind legs 0.032, both 0.045). Pairs of the other
-      // bounded, similar involutions, best first, join the selection while the
-      // combined map's D_iso stays within union_distortion_factor x the bound.
+      // bounded maps, best first, join the selection while they are similar and
+      // the combined map's D_iso stays within union_distortion_factor x the bound.
       auto mean_distortion = [&](const std::vector<int>& image) {
         double sum = 0;
         for (int i = 0; i < n; ++i)
@@ -314,19 +588,12 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
             sum += std::abs(geodesic(i, j) - geodesic(image[i], image[j]));
         return sum / pairs_count;
       };
-      std::vector<const Row*> order;
-      if (options.union_distortion_factor > 0)
-        for (const auto& r : rows)
-          if (r.dmean <= options.max_mean_distortion) order.push_back(&r);
-      std::sort(order.begin(), order.end(), [](const Row* a, const Row* b) {
-        if (a->dmean != b->dmean) return a->dmean < b->dmean;
-        return a->image < b->image;
-      });
-      for (const Row* r : order) {
+      for (const auto& s : bounded) {
+        if (options.union_distortion_factor <= 0) break;
         for (int i = 0; i < n; ++i) {
-          const int j = r->image[i];
-          if (j <= i || r->image[j] != i || claimed[i] || claimed[j]) continue;
-          if (!SimilarPair(dwks, i, j, options)) continue;
+          const int j = s.image[i];
+          if (j <= i || s.image[j] != i || claimed[i] || claimed[j]) continue;
+          if (!SimilarPair(tab.wks, i, j, options)) continue;
           std::vector<int> trial = inv;
           trial[i] = j;
           trial[j] = i;
@@ -349,7 +616,7 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
       if (j == i || claimed[i] || claimed[j]) continue;
       // Only mutual pairs are reflection pairs, and only similar points pair.
       if (m.image[j] != i) continue;
-      if (!SimilarPair(dwks, i, j, options)) continue;
+      if (!SimilarPair(tab.wks, i, j, options)) continue;
       claimed[i] = claimed[j] = true;
       inv[i] = j;
       inv[j] = i;

@@ -372,6 +372,7 @@ DetectOptions DetectOptions::Paper() {
   o.retry_unreliable = false;
   o.separate_parts.enabled = false;
   o.orientation_weight = 0;
+  o.invariant_set.num_samples = 9;
   return o;
 }
 

@@ -143,9 +143,10 @@ namespace {
 // numbering, best first); P1 is the report's step 1.2. The script of detector.h with
 // the hypotheses, the fallback and the verification; the result is in the input
 // numbering.
+// fallback_start: the fallback's C if the path gets there (default: FallbackStart).
 SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
-                               const std::vector<SymmetricPairs>& hypotheses,
-                               double pairs_seconds) {
+                               const std::vector<SymmetricPairs>& hypotheses, double pairs_seconds,
+                               const Eigen::MatrixXd* fallback_start = nullptr) {
   const PreparedShape& ctx = d.shape();
   const DetectOptions& o = d.options();
   SymmetryResult result;
@@ -217,8 +218,8 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
     // --- fallback: no symmetric pair in the invariant set.
     result.path = "fallback";
     double score = 0;
-    C2 = d.FallbackStart(&score);
-    result.hypothesis_scores.push_back(score);
+    C2 = fallback_start != nullptr ? *fallback_start : d.FallbackStart(&score);
+    if (fallback_start == nullptr) result.hypothesis_scores.push_back(score);
     if (C2.size() == 0) throw Error("mesh", "no non-trivial symmetry candidate found");
     result.C1 = C2;
     clock.End("fallback_start");
@@ -269,6 +270,144 @@ SymmetryResult DetectOnce(const SymmetryDetector& d) {
   const double pairs_seconds = Seconds(t);
   const std::vector<SymmetricPairs> hypotheses = Hypotheses(d, P1);
   return DetectFromPairs(d, std::move(P1), hypotheses, pairs_seconds);
+}
+
+// The fraction of the body's vertices (those CleanMesh kept) whose images under two
+// maps (input numbering) lie within eps = 1 / sqrt(20 pi) of each other on the
+// prepared, unit-area shape; `b` empty: the identity.
+double Agreement(const PreparedShape& ctx, const std::vector<int>& a, const std::vector<int>& b) {
+  const std::vector<int>& to_work = ctx.cleaned.old_to_new;
+  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
+  int body = 0, agree = 0;
+  for (size_t v = 0; v < a.size(); ++v) {
+    if (to_work[v] < 0) continue;
+    ++body;
+    const int x = to_work[static_cast<size_t>(a[v])];
+    const int y = to_work[b.empty() ? v : static_cast<size_t>(b[v])];
+    if (x >= 0 && y >= 0 && (ctx.V.row(x) - ctx.V.row(y)).norm() < eps) ++agree;
+  }
+  return body ? static_cast<double>(agree) / body : 0.0;
+}
+
+FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
+  FoundSymmetry f;
+  f.source = std::move(source);
+  f.vertex_map = r.vertex_map;
+  f.C = r.C2;
+  if (r.path == "pairs") f.pairs = r.pairs.pairs;
+  f.involution_rate = r.involution_rate;
+  f.distortion = r.distortion;
+  f.orientation_reversal = r.orientation_reversal;
+  f.confidence = r.confidence;
+  f.reliable = r.reliable;
+  return f;
+}
+
+// max_symmetries > 1: the candidate involutions of the invariant set (up to
+// kCandidates, the best max_symmetries + 1 of them by ScoreHypothesis) and the
+// min(kStarts, max_symmetries) best sign-pattern starts run the rest of Algorithm 1;
+// the maps are ranked by confidence, and a map joins the list if it is reliable,
+// reverses orientation (a reflection, not a rotation), is not the identity, and
+// agrees with no map already listed (agreement < 1/2, Agreement above). The most
+// confident becomes the result (first listed, whatever it is); `chosen` (the usual
+// answer) is candidate 0 and wins ties.
+SymmetryResult WithOtherSymmetries(const SymmetryDetector& d0, SymmetryResult chosen) {
+  constexpr int kCandidates = 8, kStarts = 4;
+  const auto t = Clock::now();
+  const DetectOptions& o = d0.options();
+  DetectOptions wide = o;
+  wide.num_hypotheses = kCandidates;
+  wide.progress = nullptr;
+  const SymmetryDetector d = d0.WithOptions(wide);
+  std::vector<SymmetryResult> found;
+  std::vector<std::string> sources;
+  found.push_back(std::move(chosen));
+  sources.push_back(found[0].path + ":chosen");
+  const SymmetricPairs P1 = d.EstablishPairs();
+  const std::vector<SymmetricPairs> hypotheses = Hypotheses(d, P1);
+  // Pruned early: every candidate is scored on the leading block of the basis (as
+  // num_hypotheses does), and only the max_symmetries + 1 best run to the end.
+  std::vector<std::pair<double, size_t>> scored;
+  for (size_t i = 0; i < hypotheses.size(); ++i) {
+    if (static_cast<int>(hypotheses[i].pairs.size()) < o.min_pairs) continue;
+    SolveRecord record;
+    scored.emplace_back(d.ScoreHypothesis(d.BuildConstraints(hypotheses[i]), &record), i);
+  }
+  std::sort(scored.begin(), scored.end());
+  if (static_cast<int>(scored.size()) > o.max_symmetries + 1) scored.resize(o.max_symmetries + 1);
+  for (const auto& [score, i] : scored) {
+    found.push_back(DetectFromPairs(d, P1, {hypotheses[i]}, 0.0));
+    sources.push_back("pairs:" + std::to_string(i));
+  }
+  if (o.use_fallback) {
+    const std::vector<Eigen::MatrixXd> starts =
+        d.FallbackStarts(std::min(kStarts, o.max_symmetries), nullptr);
+    for (size_t i = 0; i < starts.size(); ++i) {
+      found.push_back(DetectFromPairs(d, P1, {}, 0.0, &starts[i]));
+      sources.push_back("fallback:" + std::to_string(i));
+    }
+  }
+  std::vector<size_t> order(found.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return found[a].confidence > found[b].confidence; });
+  const PreparedShape& ctx = d.shape();
+  std::vector<size_t> kept;
+  for (size_t i : order) {
+    if (static_cast<int>(kept.size()) >= o.max_symmetries) break;
+    const SymmetryResult& r = found[i];
+    if (!kept.empty() &&
+        (!r.reliable || r.orientation_reversal < 0.5 || Agreement(ctx, r.vertex_map, {}) >= 0.5))
+      continue;
+    bool seen = false;
+    for (size_t j : kept) seen = seen || Agreement(ctx, r.vertex_map, found[j].vertex_map) >= 0.5;
+    if (!seen) kept.push_back(i);
+  }
+  std::vector<FoundSymmetry> list;
+  for (size_t i : kept) list.push_back(Summary(found[i], sources[i]));
+  std::vector<StageTime> timings = std::move(found[0].timings);
+  SymmetryResult best = std::move(found[kept[0]]);
+  best.timings = std::move(timings);
+  best.symmetries = std::move(list);
+  best.candidates_tried = static_cast<int>(found.size());
+  auto total = std::find_if(best.timings.begin(), best.timings.end(),
+                            [](const StageTime& s) { return s.name == "total"; });
+  const double seconds = Seconds(t);
+  best.timings.insert(total, {"symmetries", seconds});
+  for (auto& s : best.timings)
+    if (s.name == "total") s.seconds += seconds;
+  if (o.progress) o.progress("symmetries", seconds);
+  return best;
+}
+
+SymmetryResult DetectWithRetry(const SymmetryDetector& d) {
+  const DetectOptions& o = d.options();
+  const auto t_total = Clock::now();
+  SymmetryResult first = DetectOnce(d);
+  if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
+      o.pairs.selection != PairSelection::kLargestInvolution)
+    return first;
+  // The map failed its own check. The usual cause is a D_iso bound that rejected the
+  // full reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run
+  // again from step 1.2 with the bound relaxed and keep the more confident map.
+  DetectOptions relaxed = o;
+  relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
+  relaxed.progress = nullptr;
+  const auto t_retry = Clock::now();
+  SymmetryResult second = DetectOnce(d.WithOptions(relaxed));
+  const double retry_seconds = Seconds(t_retry);
+  if (o.progress) o.progress("retry", retry_seconds);
+  const bool keep_second = second.confidence > first.confidence;
+  SymmetryResult kept = keep_second ? std::move(second) : std::move(first);
+  if (keep_second) kept.timings = first.timings;
+  kept.timings.erase(std::remove_if(kept.timings.begin(), kept.timings.end(),
+                                    [](const StageTime& t) { return t.name == "total"; }),
+                     kept.timings.end());
+  kept.timings.push_back({"retry", retry_seconds});
+  kept.timings.push_back({"total", Seconds(t_total)});
+  kept.retried = true;
+  kept.retry_kept = keep_second;
+  return kept;
 }
 
 }  // namespace
@@ -326,34 +465,11 @@ bool ToInputNumbering(const PreparedShape& ctx, const DetectOptions& o, Symmetry
 }
 
 SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) {
-  const auto t_total = Clock::now();
   const ScopedThreads threads(o.num_threads);
   const SymmetryDetector d(ctx, o);
-  SymmetryResult first = DetectOnce(d);
-  if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
-      o.pairs.selection != PairSelection::kLargestInvolution)
-    return first;
-  // The map failed its own check. The usual cause is a D_iso bound that rejected the
-  // full reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run
-  // again from step 1.2 with the bound relaxed and keep the more confident map.
-  DetectOptions relaxed = o;
-  relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
-  relaxed.progress = nullptr;
-  const auto t_retry = Clock::now();
-  SymmetryResult second = DetectOnce(d.WithOptions(relaxed));
-  const double retry_seconds = Seconds(t_retry);
-  if (o.progress) o.progress("retry", retry_seconds);
-  const bool keep_second = second.confidence > first.confidence;
-  SymmetryResult kept = keep_second ? std::move(second) : std::move(first);
-  if (keep_second) kept.timings = first.timings;
-  kept.timings.erase(std::remove_if(kept.timings.begin(), kept.timings.end(),
-                                    [](const StageTime& t) { return t.name == "total"; }),
-                     kept.timings.end());
-  kept.timings.push_back({"retry", retry_seconds});
-  kept.timings.push_back({"total", Seconds(t_total)});
-  kept.retried = true;
-  kept.retry_kept = keep_second;
-  return kept;
+  SymmetryResult result = DetectWithRetry(d);
+  if (o.max_symmetries > 1) result = WithOtherSymmetries(d, std::move(result));
+  return result;
 }
 
 SymmetryResult DetectSymmetry(const PreparedShape& ctx, const SymmetricPairs& P1,

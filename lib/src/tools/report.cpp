@@ -80,7 +80,9 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
                  {"electors", electors},
                  {"voted_pairs_p2", r.voted_pairs.size()},
                  {"maps_scored", r.pairs.maps_scored},
+                 {"search_nodes", r.pairs.search_nodes},
                  {"ambiguous_maps", r.pairs.ambiguous.size()}};
+  j["pairs_search_truncated"] = r.pairs.search_truncated;
   const auto& t = r.pairs.thresholds;
   j["thresholds"] = {{"max_distortion", t.max_distortion},
                      {"mean_distortion", t.mean_distortion},
@@ -88,6 +90,24 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
                      {"hks", t.hks},
                      {"wks", t.wks},
                      {"eps_sdf", r.eps_sdf}};
+  if (!r.symmetries.empty()) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (size_t i = 0; i < r.symmetries.size(); ++i) {
+      const FoundSymmetry& f = r.symmetries[i];
+      nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
+      for (const auto& [a, b] : f.pairs) pairs.push_back({a, b});
+      list.push_back({{"rank", i},
+                      {"source", f.source},
+                      {"confidence", f.confidence},
+                      {"reliable", f.reliable},
+                      {"involution_rate", f.involution_rate},
+                      {"distortion", f.distortion},
+                      {"orientation_reversal", f.orientation_reversal},
+                      {"pairs_p1", pairs}});
+    }
+    j["symmetries"] = list;
+    j["candidates_tried"] = r.candidates_tried;
+  }
   j["objective"] = r.objective;
   j["orthogonality_error"] = r.orthogonality_error;
   j["confidence"] = r.confidence;

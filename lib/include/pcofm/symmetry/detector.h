@@ -107,6 +107,10 @@ class SymmetryDetector {
   // is the least distorted non-trivial involution, refined by ZoomOut to basis.k.
   // *score: that distortion. Empty if every pattern is near the identity.
   Eigen::MatrixXd FallbackStart(double* score) const;
+  // The `count` least distorted sign-pattern starts, best first (FallbackStart is the
+  // first), each refined as above; *scores (if given) their distortions. Several
+  // starts are different mirrors of a shape with several (max_symmetries).
+  std::vector<Eigen::MatrixXd> FallbackStarts(int count, std::vector<double>* scores) const;
   // ZoomOut of the leading zoomout_start_k block of C up to basis.k (refine_zoomout).
   Eigen::MatrixXd RefineZoomOut(const Eigen::MatrixXd& C) const;
   // 3.1: the vertex map of C; with restrict_to_parts, the vertices of a region search

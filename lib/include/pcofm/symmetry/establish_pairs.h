@@ -20,7 +20,20 @@
 // (AutomaticThreshold). Enumerating only involutions (T o T = id, which every
 // reflection restricted to V is) is an option: it scores 2,620 maps instead of
 // 362,880 for n = 9 and changes the thresholds' statistics, so it is off by
-// default.
+// default; above max_points points it is the rule.
+//
+// The search scales with the set (beyond the paper). The maps the selection needs
+// (those within the D_iso bound, and the eight least distorted involutions) are
+// found by a depth-first branch and bound: a partial map's distortion sum over the
+// point pairs already assigned is a lower bound of the full map's, so a branch
+// whose sum exceeds the bound (or the current eighth best) is cut. Only the
+// threshold curve needs every map: it is enumerated while there are at most
+// curve_enumeration_limit maps (n <= 9 for permutations, as in the paper; n <= 12
+// for involutions); beyond, it is a fixed random sample of curve_samples maps plus
+// the low end the search found, and the ambiguous maps are searched below the
+// thresholds it gives. On sets small enough to enumerate, the result is the
+// enumeration's, field for field (tests/establish_pairs_test.cpp); a 24-point set
+// takes milliseconds (tests/bench/establish_pairs_bench.cpp).
 #pragma once
 
 #include <utility>
@@ -51,6 +64,11 @@ void DeclareFields(Fields& f, ThresholdOptions& o) {
 // maximum of the smoothed gradient (values need not be sorted).
 double AutomaticThreshold(std::vector<double> values, const ThresholdOptions& options = {});
 
+enum class MapSearchMethod {
+  kBranchAndBound,  // search the bounded maps; enumerate only for a small set's curve
+  kEnumerate,       // score every map (the paper; at most 16 points)
+};
+
 enum class PairSelection {
   kUnionOfAmbiguous,   // the paper: union of the pairs of every ambiguous map
   kLargestInvolution,  // the involution with the most similar pairs within a distortion bound
@@ -70,6 +88,15 @@ struct EstablishPairsOptions {
   double union_distortion_factor = 1.5;
   bool involutions_only = false;
   int max_points = 10;  // more points than this: involutions only (n! explodes)
+  MapSearchMethod search = MapSearchMethod::kBranchAndBound;
+  // The threshold curve enumerates every map while there are at most this many,
+  // else it samples curve_samples random maps (see the top of this file).
+  int curve_enumeration_limit = 362880;  // 9!
+  int curve_samples = 50000;
+  // Each branch-and-bound search stops after this many nodes (SymmetricPairs::
+  // search_truncated says so, and a warning is logged): a bound on the time a set
+  // of near-identical points can take.
+  int search_node_limit = 5000000;
   ThresholdOptions threshold;
   // Beyond the paper: a pair (a, b) enters P1 only if its points look alike:
   // delta(WKS(a), WKS(b)) below pair_wks_threshold (0.15, the WKS filter the
@@ -87,6 +114,15 @@ void DeclareFields(Fields& f, EstablishPairsOptions& o) {
   f.Bool("involutions_only", &o.involutions_only, "score involutions only, not all n! maps");
   f.Int("max_points", &o.max_points, "above this many points, involutions only (n! maps)",
         Bounds::Between(1, 12));
+  f.Choice(
+      "search", &o.search, "branch: branch and bound; enumerate: every map (<= 16 points)",
+      {{"branch", MapSearchMethod::kBranchAndBound}, {"enumerate", MapSearchMethod::kEnumerate}});
+  f.Int("curve_enumeration_limit", &o.curve_enumeration_limit,
+        "threshold curve: enumerate up to this many maps, else sample", Bounds::AtLeast(1));
+  f.Int("curve_samples", &o.curve_samples, "threshold curve: random maps when not enumerated",
+        Bounds::AtLeast(1));
+  f.Int("search_node_limit", &o.search_node_limit, "branch-and-bound nodes per search at most",
+        Bounds::AtLeast(1));
   f.Group("threshold", &o.threshold);
   f.Choice("selection", &o.selection,
            "largest: the largest similar involution; union: the paper's union of ambiguous maps",
@@ -129,7 +165,9 @@ struct SymmetricPairs {
   std::vector<PointMapScore> best_involutions;  // lowest-D_iso non-identity involutions (for
                                                 // hypotheses), best first
   PairThresholds thresholds;
-  long long maps_scored = 0;
+  long long maps_scored = 0;      // maps on the threshold curve
+  long long search_nodes = 0;     // branch-and-bound nodes visited
+  bool search_truncated = false;  // a search stopped at search_node_limit
   // n x n over the invariant set: descriptor differences delta and normalised
   // geodesic distances, for inspection.
   Eigen::MatrixXd hks_difference, wks_difference, geodesic;

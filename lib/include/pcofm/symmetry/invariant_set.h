@@ -4,8 +4,10 @@
 // The extremities of a shape (finger tips, feet, head, tail) are such a set, and
 // they are the local maxima of the Average Geodesic Distance at a coarse scale.
 // Section 4.1.1 and Fig. 4 of the paper:
-//   1. take `num_samples` (9) geodesic farthest-point samples, starting at the
-//      global AGD maximum;
+//   1. take `num_samples` geodesic farthest-point samples, starting at the
+//      global AGD maximum (the paper: 9; pcofm: 24, a cap, not the size: steps 2
+//      and 3 decide how many extremities survive, and the rest is the same set on
+//      TOSCA and SCAPE, docs/pipeline.md);
 //   2. move every sample to the AGD maximum inside the geodesic ball of radius
 //      radius_factor (0.2) x the maximum geodesic distance around it, and repeat
 //      until it stops moving;
@@ -26,14 +28,14 @@
 namespace pcofm {
 
 struct InvariantSetOptions {
-  int num_samples = 9;
+  int num_samples = 24;
   double radius_factor = 0.2;  // ball radius / max geodesic distance
   int max_iterations = 100;    // climbing steps per sample (a safety bound)
 };
 
 template <class Fields>  // pcofm/option_fields.h
 void DeclareFields(Fields& f, InvariantSetOptions& o) {
-  f.Int("num_samples", &o.num_samples, "farthest-point samples (the paper: 9)",
+  f.Int("num_samples", &o.num_samples, "farthest-point samples that climb (the paper: 9)",
         Bounds::Between(1, 1000));
   f.Double("radius_factor", &o.radius_factor, "climbing ball radius / max geodesic (0.2)",
            Bounds::Above(0, 1));

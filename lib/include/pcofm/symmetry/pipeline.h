@@ -37,6 +37,10 @@
 //   - retry: a map that fails its own check (confidence < min_confidence) is computed again
 //     with a relaxed D_iso bound; the more confident map is returned.
 //   - separate parts: pieces the clean-up dropped get the local mirror (separate_parts.h).
+//   - the invariant set: 24 farthest-point samples climb (the paper: 9); EstablishPairs
+//     searches its maps by branch and bound (establish_pairs.h).
+//   - several symmetries (max_symmetries > 1): more candidates run to the end and up to
+//     max_symmetries distinct reflections come back, most confident first.
 #pragma once
 
 #include <functional>
@@ -123,12 +127,19 @@ struct DetectOptions {
   // (SymmetryResult::retried / retry_kept).
   bool retry_unreliable = true;
   double retry_distortion_factor = 1.5;
+  // Several symmetries: up to this many distinct intrinsic reflections, most confident
+  // first (SymmetryResult::symmetries); 1 = the one answer above. The candidates: the
+  // invariant set's involutions (eight at most, scored on the leading block like
+  // num_hypotheses; the best max_symmetries + 1 continue) and up to four sign-pattern
+  // starts; each continuing one runs steps 1.3-3.1 and the verification.
+  int max_symmetries = 1;
   int num_threads = 2;  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
 
-  // Algorithm 1 as published: the union of ambiguous maps, no WKS check of the pairs,
-  // no orientation terms, no ZoomOut, no part restriction, retry or separate parts;
+  // Algorithm 1 as published: nine farthest-point samples, the union of ambiguous maps,
+  // no WKS check of the pairs, no orientation terms, no ZoomOut, no part restriction,
+  // retry or separate parts;
   // Eq. 6 solved to convergence as in every configuration. `pcofm bench --methods
   // paper` and the tests use it.
   static DetectOptions Paper();
@@ -196,6 +207,9 @@ void DeclareFields(Fields& f, DetectOptions& o) {
          "an unreliable map: run again with a relaxed D_iso bound, keep the better");
   f.Double("retry_distortion_factor", &o.retry_distortion_factor,
            "the retry's pairs.max_mean_distortion factor", Bounds::Positive());
+  f.Int("max_symmetries", &o.max_symmetries,
+        "distinct reflections returned, most confident first (1: one answer)",
+        Bounds::Between(1, 16));
   f.Int("num_threads", &o.num_threads, "threads of every stage (results do not depend on it)",
         Bounds::Between(1, 1024));
 }
@@ -214,6 +228,19 @@ struct SolveRecord {
   std::shared_ptr<const FunctionalMapProblem> problem;
   Eigen::MatrixXd start;  // the start it was given; empty: DefaultStart(problem)
   SolverResult result;    // result.C is the solution; converged, termination, gradient_norm
+};
+
+// One of several symmetries (DetectOptions::max_symmetries > 1).
+struct FoundSymmetry {
+  // Where it came from: "pairs:chosen" / "fallback:chosen" (the one-answer run),
+  // "pairs:<i>" (candidate involution i of the invariant set), "fallback:<i>"
+  // (sign-pattern start i).
+  std::string source;
+  std::vector<int> vertex_map;             // #V (input numbering)
+  Eigen::MatrixXd C;                       // k x k, its C2
+  std::vector<std::pair<int, int>> pairs;  // its P1 (input numbering; empty: fallback)
+  double involution_rate = 0, distortion = 0, orientation_reversal = 0, confidence = 0;
+  bool reliable = false;
 };
 
 struct SymmetryResult {
@@ -254,6 +281,14 @@ struct SymmetryResult {
   // retried: the first map was unreliable and a run with a relaxed D_iso bound
   // followed; retry_kept: that run's map is the one returned.
   bool retried = false, retry_kept = false;
+  // max_symmetries > 1: the distinct reflections found, most confident first (at most
+  // max_symmetries); symmetries[0] is this result's own map. Two maps are the same
+  // symmetry if half of the vertices' images agree within eps; after the first (the
+  // most confident map, whatever it is), a map that is unreliable, keeps orientation
+  // (a rotation) or is the identity is left out.
+  // candidates_tried: how many maps competed. Empty and 0 when max_symmetries is 1.
+  std::vector<FoundSymmetry> symmetries;
+  int candidates_tried = 0;
   std::vector<StageTime> timings;
   std::vector<SolveRecord> solves;      // in the order they ran
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
