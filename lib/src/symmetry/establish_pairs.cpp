@@ -175,6 +175,7 @@ class MapSearch {
     used_.assign(n_, false);
     cost_.assign(n_ + 1, Eigen::MatrixXd::Zero(n_, n_));
     children_.resize(n_ + 1);
+    shares_.resize(n_ + 1);
     Descend(0, 0, 0.0);
   }
   long long nodes() const { return nodes_; }
@@ -225,16 +226,24 @@ class MapSearch {
       return;
     }
     const Eigen::MatrixXd& c = cost_[depth];
-    double bound = partial;
+    // Each unassigned u's share of the cost still to come, at least: its cheapest
+    // image; for an involution a pair (u, w) costs c(u, w) + c(w, u), half each.
+    std::vector<double>& share = shares_[depth];
+    share.assign(n_, 0.0);
+    double rest = 0;
     for (int u = i; u < n_; ++u) {
       if (image_[u] >= 0) continue;
       double best = kInf;
-      for (int w = 0; w < n_; ++w)
-        if (Available(u, w)) best = std::min(best, c(u, w));
+      for (int w = 0; w < n_; ++w) {
+        if (!Available(u, w)) continue;
+        const double x = involutions_ && w != u ? 0.5 * (c(u, w) + c(w, u)) : c(u, w);
+        best = std::min(best, x);
+      }
       if (best == kInf) return;
-      bound += best;
+      share[u] = best;
+      rest += best;
     }
-    if (Exceeds(bound)) return;
+    if (Exceeds(partial + rest)) return;
     std::vector<Child>& children = children_[depth];
     children.clear();
     for (int v = 0; v < n_; ++v) {
@@ -244,7 +253,10 @@ class MapSearch {
         const double d = std::abs(g_(i, v) - g_(v, i));
         cost = d > max_term_ ? kInf : cost + c(v, i) + d;
       }
-      if (cost < kInf) children.push_back({v, cost});
+      // What the others still cost at least, after this child.
+      const double others = rest - share[i] - (involutions_ && v != i ? share[v] : 0.0);
+      if (cost < kInf && !Exceeds(partial + cost + std::max(0.0, others)))
+        children.push_back({v, cost});
     }
     std::sort(children.begin(), children.end(), [](const Child& a, const Child& b) {
       return a.cost < b.cost || (a.cost == b.cost && a.v < b.v);
@@ -281,6 +293,7 @@ class MapSearch {
   std::vector<bool> used_;
   std::vector<Eigen::MatrixXd> cost_;  // per depth, n x n
   std::vector<std::vector<Child>> children_;
+  std::vector<std::vector<double>> shares_;
   long long nodes_ = 0;
   bool truncated_ = false;
 };
