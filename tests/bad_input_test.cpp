@@ -420,7 +420,8 @@ TEST(BadInputPaths, OutputInAMissingDirectory) {
         " --report " + out + "/r.json --out-map " + missing,
         " --out-map " + out + "/m.txt --report " + dir.File("missing/r.json"),
         " --out-map " + out,  // a directory as the output
-        " --out-pairs " + mesh + "/p.txt"}) {
+        " --out-pairs " + mesh + "/p.txt",
+        " --out-map " + out + "/m.txt --out-map-all " + mesh}) {  // a file as the directory
     SCOPED_TRACE(args);
     const CliRun detect = Cli("detect " + mesh + args + kSmall);
     EXPECT_EQ(detect.status, 1);
@@ -432,6 +433,20 @@ TEST(BadInputPaths, OutputInAMissingDirectory) {
     EXPECT_THAT(detect.err, ::testing::Not(HasSubstr("vertices")));
     EXPECT_TRUE(std::filesystem::is_empty(out));
     EXPECT_FALSE(Exists(dir.File("missing")));
+  }
+}
+
+// --max-symmetries outside [1, 16] is refused before any work, naming the flag.
+TEST(BadInputPaths, MaxSymmetriesOutOfRange) {
+  TempDir dir;
+  const std::string mesh = dir.File("m.off");
+  testing::WriteFile(mesh, Off(Base().V, Faces(Base().F)));
+  for (const char* n : {"0", "17"}) {
+    const CliRun detect =
+        Cli("detect " + mesh + " --max-symmetries " + n + " --out-map " + dir.File("m.txt"));
+    EXPECT_EQ(detect.status, 1) << n;
+    EXPECT_TRUE(OneErrorLine(detect.err, "--max-symmetries", "must be in [1, 16]")) << detect.err;
+    EXPECT_FALSE(Exists(dir.File("m.txt")));
   }
 }
 
