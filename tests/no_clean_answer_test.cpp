@@ -181,9 +181,14 @@ TEST_P(NoCleanAnswer, ExitStatusAndConfidence) {
 }
 
 // --max-symmetries (issue 15): the table's two mirrors are both returned, each a true
-// mirror, and nothing else (the half-turn keeps orientation); the vase returns several
+// mirror (the half-turn keeps orientation: never listed); the vase returns several
 // mirrors, each a true one, through different planes. The first is --out-map's map.
+// (The table at k = 60 with 80 AGD sources, as the other small-shape tests: the runs
+// are 8x slower under ASan. The vase's further mirrors come from sign-pattern starts,
+// which depend on k: it keeps the default.)
 TEST(SeveralSymmetries, TableHasTwoMirrorsAndTheVaseSeveral) {
+  const std::string kTableArgs = " --max-symmetries 2 --set basis.k=60 --set agd.num_sources=80";
+  const std::string kVaseArgs = " --max-symmetries 3";
   testing::TempDir dir;
   const std::string cli = PCOFM_CLI;
   for (const std::string kind : {"table", "vase"}) {
@@ -197,16 +202,16 @@ TEST(SeveralSymmetries, TableHasTwoMirrorsAndTheVaseSeveral) {
                                   nullptr, &err),
               0)
         << err;
-    const int status =
-        testing::RunCommand(cli + " detect " + mesh + " --quiet --max-symmetries 3 --report " +
-                                report + " --out-map " + first + " --out-map-all " + all,
-                            nullptr, &err);
+    const int status = testing::RunCommand(cli + " detect " + mesh + " --quiet --report " + report +
+                                               " --out-map " + first + " --out-map-all " + all +
+                                               (kind == "table" ? kTableArgs : kVaseArgs),
+                                           nullptr, &err);
     ASSERT_EQ(status, 0) << err;
     const nlohmann::json r = nlohmann::json::parse(testing::ReadFile(report));
     const nlohmann::json& list = r.at("symmetries");
     const Mesh m = LoadMesh(mesh);
     ASSERT_GE(list.size(), 2u) << kind;
-    ASSERT_LE(list.size(), 3u) << kind;
+    ASSERT_LE(list.size(), kind == "table" ? 2u : 3u) << kind;
     EXPECT_GE(r.at("candidates_tried").get<int>(), static_cast<int>(list.size()));
     EXPECT_EQ(testing::ReadFile(first), testing::ReadFile(all + "/symmetry_0.map"));
     std::vector<std::vector<int>> maps;

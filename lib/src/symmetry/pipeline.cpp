@@ -303,18 +303,25 @@ FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
   return f;
 }
 
-// max_symmetries > 1: the candidate involutions of the invariant set (up to
-// kCandidates, the best max_symmetries + 1 of them by ScoreHypothesis) and the
-// min(kStarts, max_symmetries) best sign-pattern starts run the rest of Algorithm 1;
-// the maps are ranked by confidence, and a map joins the list if it is reliable,
-// reverses orientation (a reflection, not a rotation), is not the identity, and
-// agrees with no map already listed (agreement < 1/2, Agreement above). The most
-// confident becomes the result (first listed, whatever it is); `chosen` (the usual
-// answer) is candidate 0 and wins ties.
-SymmetryResult WithOtherSymmetries(const SymmetryDetector& d0, SymmetryResult chosen) {
+// max_symmetries > 1, or a map less confident than compete_below: with
+// m = max(max_symmetries, 2), the candidate involutions of the invariant set (up to
+// kCandidates, the best m + 1 of them by ScoreHypothesis) and the min(kStarts, m) best
+// sign-pattern starts run the rest of Algorithm 1 (a candidate that is the chosen
+// map's own hypothesis or start is not run twice); the maps are ranked by confidence,
+// and a map joins the list if it is reliable, reverses orientation (a reflection, not
+// a rotation), is not the identity, and agrees with no map already listed (agreement
+// < 1/2, Agreement above). The most confident becomes the result (first listed,
+// whatever it is); `chosen` (the usual answer) is candidate 0 and wins ties.
+SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult chosen) {
   constexpr int kCandidates = 8, kStarts = 4;
   const auto t = Clock::now();
   const DetectOptions& o = d0.options();
+  const int m = std::max(o.max_symmetries, 2);
+  // The chosen map came from P1's own involution (or the first start) if no retry
+  // replaced it and it was the only hypothesis: that candidate is the same run.
+  const bool chosen_is_first = !chosen.retry_kept && o.num_hypotheses == 1;
+  const bool skip_pairs_0 = chosen_is_first && chosen.path == "pairs";
+  const bool skip_start_0 = chosen_is_first && chosen.path == "fallback";
   DetectOptions wide = o;
   wide.num_hypotheses = kCandidates;
   wide.progress = nullptr;
@@ -326,7 +333,7 @@ SymmetryResult WithOtherSymmetries(const SymmetryDetector& d0, SymmetryResult ch
   const SymmetricPairs P1 = d.EstablishPairs();
   const std::vector<SymmetricPairs> hypotheses = Hypotheses(d, P1);
   // Pruned early: every candidate is scored on the leading block of the basis (as
-  // num_hypotheses does), and only the max_symmetries + 1 best run to the end.
+  // num_hypotheses does), and only the m + 1 best run to the end.
   std::vector<std::pair<double, size_t>> scored;
   for (size_t i = 0; i < hypotheses.size(); ++i) {
     if (static_cast<int>(hypotheses[i].pairs.size()) < o.min_pairs) continue;
@@ -334,15 +341,15 @@ SymmetryResult WithOtherSymmetries(const SymmetryDetector& d0, SymmetryResult ch
     scored.emplace_back(d.ScoreHypothesis(d.BuildConstraints(hypotheses[i]), &record), i);
   }
   std::sort(scored.begin(), scored.end());
-  if (static_cast<int>(scored.size()) > o.max_symmetries + 1) scored.resize(o.max_symmetries + 1);
+  if (static_cast<int>(scored.size()) > m + 1) scored.resize(m + 1);
   for (const auto& [score, i] : scored) {
+    if (i == 0 && skip_pairs_0 && !P1.pairs.empty()) continue;
     found.push_back(DetectFromPairs(d, P1, {hypotheses[i]}, 0.0));
     sources.push_back("pairs:" + std::to_string(i));
   }
   if (o.use_fallback) {
-    const std::vector<Eigen::MatrixXd> starts =
-        d.FallbackStarts(std::min(kStarts, o.max_symmetries), nullptr);
-    for (size_t i = 0; i < starts.size(); ++i) {
+    const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(std::min(kStarts, m), nullptr);
+    for (size_t i = skip_start_0 ? 1 : 0; i < starts.size(); ++i) {
       found.push_back(DetectFromPairs(d, P1, {}, 0.0, &starts[i]));
       sources.push_back("fallback:" + std::to_string(i));
     }
@@ -364,19 +371,21 @@ SymmetryResult WithOtherSymmetries(const SymmetryDetector& d0, SymmetryResult ch
     if (!seen) kept.push_back(i);
   }
   std::vector<FoundSymmetry> list;
-  for (size_t i : kept) list.push_back(Summary(found[i], sources[i]));
+  if (o.max_symmetries > 1)
+    for (size_t i : kept) list.push_back(Summary(found[i], sources[i]));
   std::vector<StageTime> timings = std::move(found[0].timings);
   SymmetryResult best = std::move(found[kept[0]]);
   best.timings = std::move(timings);
   best.symmetries = std::move(list);
   best.candidates_tried = static_cast<int>(found.size());
+  best.winner = sources[kept[0]];
   auto total = std::find_if(best.timings.begin(), best.timings.end(),
                             [](const StageTime& s) { return s.name == "total"; });
   const double seconds = Seconds(t);
-  best.timings.insert(total, {"symmetries", seconds});
+  best.timings.insert(total, {"candidates", seconds});
   for (auto& s : best.timings)
     if (s.name == "total") s.seconds += seconds;
-  if (o.progress) o.progress("symmetries", seconds);
+  if (o.progress) o.progress("candidates", seconds);
   return best;
 }
 
@@ -468,7 +477,8 @@ SymmetryResult DetectSymmetry(const PreparedShape& ctx, const DetectOptions& o) 
   const ScopedThreads threads(o.num_threads);
   const SymmetryDetector d(ctx, o);
   SymmetryResult result = DetectWithRetry(d);
-  if (o.max_symmetries > 1) result = WithOtherSymmetries(d, std::move(result));
+  if (o.max_symmetries > 1 || result.confidence < o.compete_below)
+    result = WithOtherCandidates(d, std::move(result));
   return result;
 }
 

@@ -106,7 +106,10 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
                       {"pairs_p1", pairs}});
     }
     j["symmetries"] = list;
+  }
+  if (r.candidates_tried > 0) {
     j["candidates_tried"] = r.candidates_tried;
+    j["winner"] = r.winner;
   }
   j["objective"] = r.objective;
   j["orthogonality_error"] = r.orthogonality_error;

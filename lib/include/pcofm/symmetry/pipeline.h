@@ -133,6 +133,11 @@ struct DetectOptions {
   // num_hypotheses; the best max_symmetries + 1 continue) and up to four sign-pattern
   // starts; each continuing one runs steps 1.3-3.1 and the verification.
   int max_symmetries = 1;
+  // Candidates compete (beyond the paper): a map whose confidence is below this runs
+  // the candidates of max_symmetries = 2 as well, and the most confident map is
+  // returned (SymmetryResult::winner). 0: never (the default; docs/pipeline.md
+  // measures it on the shapes where the default doubts).
+  double compete_below = 0;
   int num_threads = 2;  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
@@ -207,6 +212,9 @@ void DeclareFields(Fields& f, DetectOptions& o) {
          "an unreliable map: run again with a relaxed D_iso bound, keep the better");
   f.Double("retry_distortion_factor", &o.retry_distortion_factor,
            "the retry's pairs.max_mean_distortion factor", Bounds::Positive());
+  f.Double("compete_below", &o.compete_below,
+           "a map less confident than this competes with the other candidates (0: never)",
+           Bounds::Between(0, 1));
   f.Int("max_symmetries", &o.max_symmetries,
         "distinct reflections returned, most confident first (1: one answer)",
         Bounds::Between(1, 16));
@@ -288,7 +296,10 @@ struct SymmetryResult {
   // (a rotation) or is the identity is left out.
   // candidates_tried: how many maps competed. Empty and 0 when max_symmetries is 1.
   std::vector<FoundSymmetry> symmetries;
+  // Candidates ran (max_symmetries > 1 or compete_below): how many maps competed, and
+  // the source (as FoundSymmetry::source) of the one returned; 0 and "" otherwise.
   int candidates_tried = 0;
+  std::string winner;
   std::vector<StageTime> timings;
   std::vector<SolveRecord> solves;      // in the order they ran
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
