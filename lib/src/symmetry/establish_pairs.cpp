@@ -410,6 +410,246 @@ PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd
   return s;
 }
 
+namespace {
+
+constexpr int kMaxEnumerated = 16;
+constexpr size_t kBestInvolutions = 8;
+
+template <class Image>
+bool IsIdentity(int n, const Image& image) {
+  for (int i = 0; i < n; ++i)
+    if (image[i] != i) return false;
+  return true;
+}
+
+// Fig. 6 on one curve of measures: the five thresholds (five independent sorts of up to
+// 9! values, one per thread).
+PairThresholds ThresholdsOf(const std::vector<Measures>& curve, const ThresholdOptions& options) {
+  PairThresholds t;
+  const std::array<double Measures::*, 5> fields = {&Measures::dmax, &Measures::dmean,
+                                                    &Measures::agd, &Measures::hks, &Measures::wks};
+  const std::array<double*, 5> targets = {&t.max_distortion, &t.mean_distortion, &t.agd, &t.hks,
+                                          &t.wks};
+  ParallelFor(5, [&](int c) {
+    std::vector<double> v;
+    v.reserve(curve.size());
+    for (const auto& m : curve) v.push_back(m.*fields[c]);
+    *targets[c] = AutomaticThreshold(std::move(v), options);
+  });
+  return t;
+}
+
+// Every map, scored (the paper; at most kMaxEnumerated points).
+struct Row {
+  std::array<signed char, kMaxEnumerated> image;
+  Measures m;
+};
+
+std::vector<Row> EnumerateMaps(const Tables& tab, bool involutions_only) {
+  std::vector<Row> rows;
+  rows.reserve(static_cast<size_t>(MapCount(tab.n, involutions_only)));
+  ForEachMap(tab.n, involutions_only, [&](const std::vector<int>& image) {
+    Row r{};
+    for (int i = 0; i < tab.n; ++i) r.image[i] = static_cast<signed char>(image[i]);
+    r.m = Score(tab, r.image);
+    rows.push_back(r);
+  });
+  return rows;
+}
+
+// The eight least distorted non-identity involutions, by (D_iso, image).
+class BestInvolutions {
+ public:
+  void Offer(PointMapScore s) {
+    if (best_.size() == kBestInvolutions && !ByDistortion(s, best_.back())) return;
+    best_.insert(std::upper_bound(best_.begin(), best_.end(), s, ByDistortion), std::move(s));
+    if (best_.size() > kBestInvolutions) best_.pop_back();
+  }
+  // The distortion sum a candidate must not exceed to enter (infinite until full).
+  double Budget(int pairs_count) const {
+    return best_.size() < kBestInvolutions ? std::numeric_limits<double>::infinity()
+                                           : best_.back().mean_distortion * pairs_count;
+  }
+  std::vector<PointMapScore> Take() { return std::move(best_); }
+
+ private:
+  std::vector<PointMapScore> best_;
+};
+
+// Searches the maps within the D_iso bound (*bounded, by distortion) and the best
+// involutions (out->best_involutions) by branch and bound.
+void SearchBoundedMaps(const Tables& tab, bool involutions_only,
+                       const EstablishPairsOptions& options, std::vector<PointMapScore>* bounded,
+                       SymmetricPairs* out) {
+  const int n = tab.n;
+  const double inf = std::numeric_limits<double>::infinity();
+  MapSearch within(*tab.g, involutions_only, options.search_node_limit);
+  within.Run(
+      inf, [&] { return options.max_mean_distortion * tab.pairs_count; },
+      [&](const std::vector<int>& image) {
+        const Measures m = Score(tab, image);
+        if (m.dmean <= options.max_mean_distortion) bounded->push_back(ToScore(n, image, m));
+      });
+  BestInvolutions best;
+  MapSearch involutions(*tab.g, true, options.search_node_limit);
+  involutions.Run(
+      inf, [&] { return best.Budget(tab.pairs_count); },
+      [&](const std::vector<int>& image) {
+        if (!IsIdentity(n, image)) best.Offer(ToScore(n, image, Score(tab, image)));
+      });
+  out->best_involutions = best.Take();
+  out->search_nodes += within.nodes() + involutions.nodes();
+  out->search_truncated = out->search_truncated || within.truncated() || involutions.truncated();
+  std::sort(bounded->begin(), bounded->end(), ByDistortion);
+}
+
+// The same from the enumerated rows (MapSearchMethod::kEnumerate).
+void BoundedMapsOfRows(const Tables& tab, const std::vector<Row>& rows,
+                       const EstablishPairsOptions& options, std::vector<PointMapScore>* bounded,
+                       SymmetricPairs* out) {
+  BestInvolutions best;
+  for (const auto& r : rows) {
+    if (r.m.dmean <= options.max_mean_distortion) bounded->push_back(ToScore(tab.n, r.image, r.m));
+    if (!IsIdentity(tab.n, r.image)) {
+      PointMapScore s = ToScore(tab.n, r.image, r.m);
+      if (s.is_involution()) best.Offer(std::move(s));
+    }
+  }
+  out->best_involutions = best.Take();
+  std::sort(bounded->begin(), bounded->end(), ByDistortion);
+}
+
+// Too many maps to enumerate: the curve is a fixed random sample of maps plus the low
+// end the sample would miss (the bounded maps and the best involutions); the ambiguous
+// maps are searched below the thresholds it gives.
+void SampledThresholdsAndAmbiguous(const Tables& tab, bool involutions_only,
+                                   const std::vector<PointMapScore>& bounded,
+                                   const EstablishPairsOptions& options, SymmetricPairs* out) {
+  const int n = tab.n;
+  std::mt19937 rng(1);
+  std::vector<Measures> curve;
+  for (int s = 0; s < options.curve_samples; ++s) {
+    const std::vector<int> image = RandomMap(n, involutions_only, rng);
+    if (!IsIdentity(n, image)) curve.push_back(Score(tab, image));
+  }
+  const std::array<const std::vector<PointMapScore>*, 2> low_end = {&bounded,
+                                                                    &out->best_involutions};
+  for (const auto* list : low_end)
+    for (const auto& s : *list)
+      if (!s.is_identity()) curve.push_back(Score(tab, s.image));
+  out->maps_scored = static_cast<long long>(curve.size());
+  const PairThresholds t = out->thresholds = ThresholdsOf(curve, options.threshold);
+  MapSearch ambiguous(*tab.g, involutions_only, options.search_node_limit);
+  ambiguous.Run(
+      t.max_distortion, [&] { return t.mean_distortion * tab.pairs_count; },
+      [&](const std::vector<int>& image) {
+        const Measures m = Score(tab, image);
+        if (!Bad(m, t)) out->ambiguous.push_back(ToScore(n, image, m));
+      });
+  out->search_nodes += ambiguous.nodes();
+  out->search_truncated = out->search_truncated || ambiguous.truncated();
+}
+
+// Adds the pair (i, j) to P1 (as vertex ids, smaller index first) and to the involution.
+void Claim(const std::vector<int>& points, int i, int j, std::vector<bool>* claimed,
+           SymmetricPairs* out) {
+  (*claimed)[i] = (*claimed)[j] = true;
+  out->involution[i] = j;
+  out->involution[j] = i;
+  out->pairs.emplace_back(points[std::min(i, j)], points[std::max(i, j)]);
+}
+
+// PairSelection::kLargestInvolution. The involution with the most pairs among those
+// whose every pair is descriptor-similar and whose mean distortion is bounded; fewest
+// distortion breaks ties. Partial symmetries (one leg pair swapped) are
+// near-isometries of the extremities too, often with less distortion than the full
+// symmetry under deformation, so distortion alone cannot choose.
+void SelectLargestInvolution(const std::vector<int>& points, const Tables& tab,
+                             const std::vector<PointMapScore>& bounded,
+                             const EstablishPairsOptions& options, std::vector<bool>* claimed,
+                             SymmetricPairs* out) {
+  const int n = tab.n;
+  int best_pairs = 0;
+  for (const auto& s : bounded) {  // by distortion: the first of a size wins
+    if (!s.is_involution()) continue;
+    int pairs = 0;
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i) {
+      const int j = s.image[i];
+      if (j > i) {
+        ++pairs;
+        if (!SimilarPair(tab.wks, i, j, options)) ok = false;
+      }
+    }
+    if (ok && pairs > best_pairs) {
+      out->selected = s;
+      best_pairs = pairs;
+    }
+  }
+  if (best_pairs == 0) return;
+  for (int i = 0; i < n; ++i)
+    if (out->selected.image[i] > i) Claim(points, i, out->selected.image[i], claimed, out);
+  // Extension: under deformation the full symmetry can exceed the bound while each of
+  // its partial symmetries stays below it (TOSCA cat3: swapping the front legs 0.032,
+  // the hind legs 0.032, both 0.045). Pairs of the other bounded maps, best first, join
+  // the selection while they are similar and the combined map's D_iso stays within
+  // union_distortion_factor x the bound.
+  if (options.union_distortion_factor <= 0) return;
+  const Eigen::MatrixXd& g = *tab.g;
+  auto mean_distortion = [&](const std::vector<int>& image) {
+    double sum = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) sum += std::abs(g(i, j) - g(image[i], image[j]));
+    return sum / tab.pairs_count;
+  };
+  for (const auto& s : bounded) {
+    for (int i = 0; i < n; ++i) {
+      const int j = s.image[i];
+      if (j <= i || s.image[j] != i || (*claimed)[i] || (*claimed)[j]) continue;
+      if (!SimilarPair(tab.wks, i, j, options)) continue;
+      std::vector<int> trial = out->involution;
+      trial[i] = j;
+      trial[j] = i;
+      if (mean_distortion(trial) > options.union_distortion_factor * options.max_mean_distortion)
+        continue;
+      Claim(points, i, j, claimed, out);
+    }
+  }
+}
+
+// PairSelection::kUnionOfAmbiguous (the paper): the union of the ambiguous maps' pairs,
+// best map first; conflicts keep the first claim. Only mutual pairs are reflection
+// pairs, and only similar points pair.
+void UnionOfAmbiguous(const std::vector<int>& points, const Tables& tab,
+                      const EstablishPairsOptions& options, std::vector<bool>* claimed,
+                      SymmetricPairs* out) {
+  for (const auto& m : out->ambiguous) {
+    for (int i = 0; i < tab.n; ++i) {
+      const int j = m.image[i];
+      if (j == i || (*claimed)[i] || (*claimed)[j] || m.image[j] != i) continue;
+      if (SimilarPair(tab.wks, i, j, options)) Claim(points, i, j, claimed, out);
+    }
+  }
+}
+
+// A point with no partner is stationary if it is equidistant from the two points of
+// every pair (an isometry fixing it must preserve those distances).
+void AddStationaryPoints(const std::vector<int>& points, const Tables& tab,
+                         const std::vector<bool>& claimed, SymmetricPairs* out) {
+  const Eigen::MatrixXd& g = *tab.g;
+  const std::vector<int>& inv = out->involution;
+  const double tolerance = std::max(out->thresholds.max_distortion, out->selected.max_distortion);
+  for (int i = 0; i < tab.n; ++i) {
+    if (claimed[i]) continue;
+    bool ok = true;
+    for (int a = 0; a < tab.n && ok; ++a)
+      if (inv[a] > a && std::abs(g(i, a) - g(i, inv[a])) > tolerance) ok = false;
+    if (ok) out->stationary.push_back(points[i]);
+  }
+}
+
+}  // namespace
+
 SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::MatrixXd& geodesic,
                               const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
                               const Eigen::MatrixXd& wks, const EstablishPairsOptions& options) {
@@ -432,222 +672,44 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
   out.geodesic = geodesic;
   const bool invol = options.involutions_only || n > options.max_points;
   const bool search = options.search == MapSearchMethod::kBranchAndBound;
-  constexpr int kMaxEnumerated = 16;
   const bool enumerate = !search || MapCount(n, invol) <= options.curve_enumeration_limit;
   if (enumerate && n > kMaxEnumerated)
     throw Error("invariant set", std::to_string(n) + " points are too many to enumerate (at most " +
                                      std::to_string(kMaxEnumerated) + ")");
-  const int pairs_count = tab.pairs_count;
-  constexpr size_t kBestInvolutions = 8;
-  PairThresholds& t = out.thresholds;
 
-  // Fig. 6: the thresholds come from the sorted curve of every map's measures. Small
-  // sets enumerate every map (the paper); the identity is left out of the curves (its
-  // exact zeros would be the first jump).
-  struct Row {
-    std::array<signed char, kMaxEnumerated> image;
-    Measures m;
-  };
+  // Fig. 6 over every map when they can be enumerated (the identity is left out of the
+  // curves: its exact zeros would be the first jump), and the ambiguous maps.
   std::vector<Row> rows;
-  auto thresholds_of = [&](const std::vector<Measures>& curve) {
-    // Five independent sorts of up to 9! values: one per thread.
-    const std::array<double Measures::*, 5> fields = {
-        &Measures::dmax, &Measures::dmean, &Measures::agd, &Measures::hks, &Measures::wks};
-    const std::array<double*, 5> targets = {&t.max_distortion, &t.mean_distortion, &t.agd, &t.hks,
-                                            &t.wks};
-    ParallelFor(5, [&](int c) {
-      std::vector<double> v;
-      v.reserve(curve.size());
-      for (const auto& m : curve) v.push_back(m.*fields[c]);
-      *targets[c] = AutomaticThreshold(std::move(v), options.threshold);
-    });
-  };
-  auto is_identity = [n](const auto& image) {
-    for (int i = 0; i < n; ++i)
-      if (image[i] != i) return false;
-    return true;
-  };
   if (enumerate) {
-    rows.reserve(static_cast<size_t>(MapCount(n, invol)));
-    ForEachMap(n, invol, [&](const std::vector<int>& image) {
-      Row r{};
-      for (int i = 0; i < n; ++i) r.image[i] = static_cast<signed char>(image[i]);
-      r.m = Score(tab, r.image);
-      rows.push_back(r);
-    });
+    rows = EnumerateMaps(tab, invol);
     out.maps_scored = static_cast<long long>(rows.size());
     std::vector<Measures> curve;
     curve.reserve(rows.size());
     for (const auto& r : rows)
-      if (!is_identity(r.image)) curve.push_back(r.m);
-    thresholds_of(curve);
+      if (!IsIdentity(n, r.image)) curve.push_back(r.m);
+    out.thresholds = ThresholdsOf(curve, options.threshold);
     for (const auto& r : rows)
-      if (!Bad(r.m, t)) out.ambiguous.push_back(ToScore(n, r.image, r.m));
+      if (!Bad(r.m, out.thresholds)) out.ambiguous.push_back(ToScore(n, r.image, r.m));
   }
-
-  // The maps within the D_iso bound (the selection below draws on them) and the best
-  // non-identity involutions (hypotheses for later verification).
+  // The maps within the D_iso bound (the selection draws on them) and the best
+  // involutions (hypotheses for later verification).
   std::vector<PointMapScore> bounded;
-  std::vector<PointMapScore>& best = out.best_involutions;
-  auto offer_best = [&](PointMapScore s) {
-    if (best.size() == kBestInvolutions && !ByDistortion(s, best.back())) return;
-    best.insert(std::upper_bound(best.begin(), best.end(), s, ByDistortion), std::move(s));
-    if (best.size() > kBestInvolutions) best.pop_back();
-  };
-  if (!search) {
-    for (const auto& r : rows) {
-      if (r.m.dmean <= options.max_mean_distortion) bounded.push_back(ToScore(n, r.image, r.m));
-      if (!is_identity(r.image)) {
-        PointMapScore s = ToScore(n, r.image, r.m);
-        if (s.is_involution()) offer_best(std::move(s));
-      }
-    }
-  } else {
-    const double inf = std::numeric_limits<double>::infinity();
-    MapSearch within(geodesic, invol, options.search_node_limit);
-    within.Run(
-        inf, [&] { return options.max_mean_distortion * pairs_count; },
-        [&](const std::vector<int>& image) {
-          const Measures m = Score(tab, image);
-          if (m.dmean <= options.max_mean_distortion) bounded.push_back(ToScore(n, image, m));
-        });
-    MapSearch involutions(geodesic, true, options.search_node_limit);
-    involutions.Run(
-        inf,
-        [&] {
-          return best.size() < kBestInvolutions ? inf : best.back().mean_distortion * pairs_count;
-        },
-        [&](const std::vector<int>& image) {
-          if (!is_identity(image)) offer_best(ToScore(n, image, Score(tab, image)));
-        });
-    out.search_nodes = within.nodes() + involutions.nodes();
-    out.search_truncated = within.truncated() || involutions.truncated();
-  }
-  std::sort(bounded.begin(), bounded.end(), ByDistortion);
-
-  if (!enumerate) {
-    // Too many maps to enumerate: the curve is a fixed random sample of maps plus the
-    // low end the sample would miss (the bounded maps and the best involutions), and
-    // the ambiguous maps are searched below the thresholds it gives.
-    std::mt19937 rng(1);
-    std::vector<Measures> curve;
-    for (int s = 0; s < options.curve_samples; ++s) {
-      const std::vector<int> image = RandomMap(n, invol, rng);
-      if (!is_identity(image)) curve.push_back(Score(tab, image));
-    }
-    for (const auto* list : {&bounded, &best})
-      for (const auto& s : *list)
-        if (!s.is_identity()) curve.push_back(Score(tab, s.image));
-    out.maps_scored = static_cast<long long>(curve.size());
-    thresholds_of(curve);
-    MapSearch ambiguous(geodesic, invol, options.search_node_limit);
-    ambiguous.Run(
-        t.max_distortion, [&] { return t.mean_distortion * pairs_count; },
-        [&](const std::vector<int>& image) {
-          const Measures m = Score(tab, image);
-          if (!Bad(m, t)) out.ambiguous.push_back(ToScore(n, image, m));
-        });
-    out.search_nodes += ambiguous.nodes();
-    out.search_truncated = out.search_truncated || ambiguous.truncated();
-  }
+  if (search)
+    SearchBoundedMaps(tab, invol, options, &bounded, &out);
+  else
+    BoundedMapsOfRows(tab, rows, options, &bounded, &out);
+  if (!enumerate) SampledThresholdsAndAmbiguous(tab, invol, bounded, options, &out);
   std::sort(out.ambiguous.begin(), out.ambiguous.end(), ByDistortion);
   if (out.search_truncated)
     LOG(WARNING) << "EstablishPairs: the search of " << n << " points stopped at "
                  << options.search_node_limit << " nodes; P1 may miss pairs";
 
-  std::vector<int>& inv = out.involution;
   std::vector<bool> claimed(n, false);
-  if (options.selection == PairSelection::kLargestInvolution) {
-    // The involution with the most pairs among those whose every pair is
-    // descriptor-similar and whose mean distortion is bounded; fewest
-    // distortion breaks ties. Partial symmetries (one leg pair swapped) are
-    // near-isometries of the extremities too, often with less distortion than
-    // the full symmetry under deformation, so distortion alone cannot choose.
-    int best_pairs = 0;
-    for (const auto& s : bounded) {  // by distortion: the first of a size wins
-      if (!s.is_involution()) continue;
-      int pairs = 0;
-      bool ok = true;
-      for (int i = 0; i < n && ok; ++i) {
-        const int j = s.image[i];
-        if (j > i) {
-          ++pairs;
-          if (!SimilarPair(tab.wks, i, j, options)) ok = false;
-        }
-      }
-      if (ok && pairs > best_pairs) {
-        out.selected = s;
-        best_pairs = pairs;
-      }
-    }
-    if (best_pairs > 0) {
-      for (int i = 0; i < n; ++i) {
-        const int j = out.selected.image[i];
-        if (j <= i) continue;
-        claimed[i] = claimed[j] = true;
-        inv[i] = j;
-        inv[j] = i;
-        out.pairs.emplace_back(points[i], points[j]);
-      }
-      // Extension: under deformation the full symmetry can exceed the bound while
-      // each of its partial symmetries stays below it (TOSCA cat3: swapping the
-      // front legs 0.032, the hind legs 0.032, both 0.045). Pairs of the other
-      // bounded maps, best first, join the selection while they are similar and
-      // the combined map's D_iso stays within union_distortion_factor x the bound.
-      auto mean_distortion = [&](const std::vector<int>& image) {
-        double sum = 0;
-        for (int i = 0; i < n; ++i)
-          for (int j = i + 1; j < n; ++j)
-            sum += std::abs(geodesic(i, j) - geodesic(image[i], image[j]));
-        return sum / pairs_count;
-      };
-      for (const auto& s : bounded) {
-        if (options.union_distortion_factor <= 0) break;
-        for (int i = 0; i < n; ++i) {
-          const int j = s.image[i];
-          if (j <= i || s.image[j] != i || claimed[i] || claimed[j]) continue;
-          if (!SimilarPair(tab.wks, i, j, options)) continue;
-          std::vector<int> trial = inv;
-          trial[i] = j;
-          trial[j] = i;
-          if (mean_distortion(trial) >
-              options.union_distortion_factor * options.max_mean_distortion)
-            continue;
-          claimed[i] = claimed[j] = true;
-          inv = trial;
-          out.pairs.emplace_back(points[i], points[j]);
-        }
-      }
-    }
-  }
-  // The paper: union of the ambiguous maps' pairs, best map first; conflicts
-  // keep the first claim.
-  for (const auto& m : out.ambiguous) {
-    if (options.selection != PairSelection::kUnionOfAmbiguous) break;
-    for (int i = 0; i < n; ++i) {
-      const int j = m.image[i];
-      if (j == i || claimed[i] || claimed[j]) continue;
-      // Only mutual pairs are reflection pairs, and only similar points pair.
-      if (m.image[j] != i) continue;
-      if (!SimilarPair(tab.wks, i, j, options)) continue;
-      claimed[i] = claimed[j] = true;
-      inv[i] = j;
-      inv[j] = i;
-      out.pairs.emplace_back(points[std::min(i, j)], points[std::max(i, j)]);
-    }
-  }
-  // A point with no partner is stationary if it is equidistant from the two
-  // points of every pair (an isometry fixing it must preserve those distances).
-  const double tolerance = std::max(t.max_distortion, out.selected.max_distortion);
-  for (int i = 0; i < n; ++i) {
-    if (claimed[i]) continue;
-    bool ok = true;
-    for (int a = 0; a < n && ok; ++a) {
-      if (inv[a] <= a) continue;
-      if (std::abs(geodesic(i, a) - geodesic(i, inv[a])) > tolerance) ok = false;
-    }
-    if (ok) out.stationary.push_back(points[i]);
-  }
+  if (options.selection == PairSelection::kLargestInvolution)
+    SelectLargestInvolution(points, tab, bounded, options, &claimed, &out);
+  else
+    UnionOfAmbiguous(points, tab, options, &claimed, &out);
+  AddStationaryPoints(points, tab, claimed, &out);
   return out;
 }
 
