@@ -22,6 +22,27 @@ TEST(AutomaticThreshold, FindsTheJumpAfterTheFewSmallValues) {
   EXPECT_LT(t, 0.1);
 }
 
+// The curve's order does not matter (values are sorted inside, by a radix sort for
+// large non-negative curves, std::sort otherwise): shuffled, sorted and reversed input
+// give the same threshold, on curves of both kinds.
+TEST(AutomaticThreshold, OrderOfTheValuesDoesNotMatter) {
+  std::mt19937 rng(11);
+  std::exponential_distribution<double> e(20.0);
+  for (const bool negative : {false, true}) {
+    std::vector<double> v;
+    for (int i = 0; i < 50000; ++i) v.push_back(e(rng) - (negative ? 0.01 : 0.0));
+    v.push_back(0.0);
+    v.push_back(0.0);  // ties
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<double> reversed(sorted.rbegin(), sorted.rend());
+    const double t = AutomaticThreshold(sorted);
+    EXPECT_EQ(AutomaticThreshold(v), t);
+    EXPECT_EQ(AutomaticThreshold(reversed), t);
+    EXPECT_GT(t, sorted.front());
+  }
+}
+
 TEST(AutomaticThreshold, SingleSmallValue) {
   std::vector<double> v = {0.0};
   for (int i = 0; i < 100; ++i) v.push_back(0.2 + 0.001 * i);

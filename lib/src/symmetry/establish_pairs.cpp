@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -350,9 +352,39 @@ bool PointMapScore::is_involution() const {
   return true;
 }
 
+namespace {
+
+// Sorts finite doubles without a sign bit (their bit patterns order as unsigned integers) by
+// an LSD radix sort on bytes, skipping bytes all values share: the same order as
+// std::sort, several times faster on the 9! values of a threshold curve. Anything
+// else goes to std::sort.
+void SortValues(std::vector<double>* values) {
+  std::vector<double>& v = *values;
+  bool plain = v.size() >= 4096;
+  for (size_t i = 0; plain && i < v.size(); ++i) plain = !std::signbit(v[i]) && std::isfinite(v[i]);
+  if (!plain) {
+    std::sort(v.begin(), v.end());
+    return;
+  }
+  std::vector<std::uint64_t> keys(v.size()), scratch(v.size());
+  for (size_t i = 0; i < v.size(); ++i) std::memcpy(&keys[i], &v[i], sizeof(double));
+  for (int shift = 0; shift < 64; shift += 8) {
+    std::array<size_t, 257> start{};
+    for (std::uint64_t k : keys) ++start[((k >> shift) & 0xffu) + 1];
+    if (std::any_of(start.begin() + 1, start.end(), [&](size_t c) { return c == keys.size(); }))
+      continue;  // every value has this byte
+    for (int b = 0; b < 256; ++b) start[b + 1] += start[b];
+    for (std::uint64_t k : keys) scratch[start[(k >> shift) & 0xffu]++] = k;
+    keys.swap(scratch);
+  }
+  for (size_t i = 0; i < v.size(); ++i) std::memcpy(&v[i], &keys[i], sizeof(double));
+}
+
+}  // namespace
+
 double AutomaticThreshold(std::vector<double> values, const ThresholdOptions& options) {
   if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
+  SortValues(&values);
   const int n = static_cast<int>(values.size());
   if (n < 3) return values.front();
   // Gaussian of sigma s ~ three box passes of half-width r, s^2 = 3 * r(r+1)/3.
