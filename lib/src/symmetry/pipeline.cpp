@@ -307,11 +307,12 @@ FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
 // m = max(max_symmetries, 2), the candidate involutions of the invariant set (up to
 // kCandidates, the best m + 1 of them by ScoreHypothesis) and the min(kStarts, m) best
 // sign-pattern starts run the rest of Algorithm 1 (a candidate that is the chosen
-// map's own hypothesis or start is not run twice); the maps are ranked by confidence,
-// and a map joins the list if it is reliable, reverses orientation (a reflection, not
-// a rotation), is not the identity, and agrees with no map already listed (agreement
-// < 1/2, Agreement above). The most confident becomes the result (first listed,
-// whatever it is); `chosen` (the usual answer) is candidate 0 and wins ties.
+// map's own hypothesis or start is not run twice); the maps are ranked by confidence.
+// A candidate competes if it reverses orientation (a reflection, not a rotation) and
+// is not half the identity; `chosen` (the usual answer) is candidate 0, always
+// competes and wins ties. The most confident becomes the result; after it, a map is
+// listed if it is reliable and agrees with no map already listed (agreement < 1/2,
+// Agreement above).
 SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult chosen) {
   constexpr int kCandidates = 8, kStarts = 4;
   const auto t = Clock::now();
@@ -363,9 +364,12 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   for (size_t i : order) {
     if (static_cast<int>(kept.size()) >= o.max_symmetries) break;
     const SymmetryResult& r = found[i];
-    if (!kept.empty() &&
-        (!r.reliable || r.orientation_reversal < 0.5 || Agreement(ctx, r.vertex_map, {}) >= 0.5))
-      continue;
+    // Every map but the chosen one must be a reflection to compete at all (a rotation
+    // or a map that is half the identity can score a high confidence on a part);
+    // after the first, a map must be reliable to be listed.
+    const bool reflection =
+        i == 0 || (r.orientation_reversal >= 0.5 && Agreement(ctx, r.vertex_map, {}) < 0.5);
+    if (!reflection || (!kept.empty() && !r.reliable)) continue;
     bool seen = false;
     for (size_t j : kept) seen = seen || Agreement(ctx, r.vertex_map, found[j].vertex_map) >= 0.5;
     if (!seen) kept.push_back(i);

@@ -291,9 +291,9 @@ struct SymmetryResult {
   bool retried = false, retry_kept = false;
   // max_symmetries > 1: the distinct reflections found, most confident first (at most
   // max_symmetries); symmetries[0] is this result's own map. Two maps are the same
-  // symmetry if half of the vertices' images agree within eps; after the first (the
-  // most confident map, whatever it is), a map that is unreliable, keeps orientation
-  // (a rotation) or is the identity is left out.
+  // symmetry if half of the vertices' images agree within eps. A candidate that keeps
+  // orientation (a rotation) or is half the identity never competes (the one-answer
+  // map always does); after the first, unreliable maps are not listed.
   // candidates_tried: how many maps competed. Empty and 0 when max_symmetries is 1.
   std::vector<FoundSymmetry> symmetries;
   // Candidates ran (max_symmetries > 1 or compete_below): how many maps competed, and
