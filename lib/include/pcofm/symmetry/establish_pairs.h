@@ -25,15 +25,19 @@
 // The search scales with the set (beyond the paper). The maps the selection needs
 // (those within the D_iso bound, and the eight least distorted involutions) are
 // found by a depth-first branch and bound: a partial map's distortion sum over the
-// point pairs already assigned is a lower bound of the full map's, so a branch
-// whose sum exceeds the bound (or the current eighth best) is cut. Only the
+// point pairs already assigned, plus each unassigned point's cheapest image against
+// them, is a lower bound of the full map's, so a branch whose bound exceeds the D_iso
+// bound (or the current eighth best) is cut. Its cost follows the number of maps
+// within the bound. Only the
 // threshold curve needs every map: it is enumerated while there are at most
 // curve_enumeration_limit maps (n <= 9 for permutations, as in the paper; n <= 12
 // for involutions); beyond, it is a fixed random sample of curve_samples maps plus
 // the low end the search found, and the ambiguous maps are searched below the
 // thresholds it gives. On sets small enough to enumerate, the result is the
-// enumeration's, field for field (tests/establish_pairs_test.cpp); a 24-point set
-// takes milliseconds (tests/bench/establish_pairs_bench.cpp).
+// enumeration's, field for field (tests/establish_pairs_test.cpp). Times in
+// docs/pipeline.md (tests/bench/establish_pairs_bench.cpp): 0.025 s for the generated
+// insect's 10 points (10! = 4.2 s to enumerate), 0.13 s for 24 mirrored points with
+// thousands of partial symmetries within the bound.
 #pragma once
 
 #include <utility>
