@@ -417,29 +417,11 @@ PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd
                             const Eigen::VectorXd& agd, const Eigen::MatrixXd& hks,
                             const Eigen::MatrixXd& wks) {
   const int n = static_cast<int>(image.size());
-  PointMapScore s;
-  s.image = image;
-  double sum = 0;
-  int count = 0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const double d = std::abs(geodesic(i, j) - geodesic(image[i], image[j]));
-      s.max_distortion = std::max(s.max_distortion, d);
-      sum += d;
-      ++count;
-    }
-    const double a = std::max(std::abs(agd(i)), std::abs(agd(image[i])));
-    s.agd_difference += a > 0 ? std::abs(agd(i) - agd(image[i])) / a : 0.0;
-    s.hks_difference += DescriptorDifference(hks.row(i).transpose(), hks.row(image[i]).transpose());
-    s.wks_difference += DescriptorDifference(wks.row(i).transpose(), wks.row(image[i]).transpose());
-  }
-  s.mean_distortion = count ? sum / count : 0.0;
-  if (n > 0) {
-    s.agd_difference /= n;
-    s.hks_difference /= n;
-    s.wks_difference /= n;
-  }
-  return s;
+  if (geodesic.rows() != n || agd.size() != n || hks.rows() != n || wks.rows() != n)
+    throw Error("ScorePointMap", "the map and the tables must have one entry per point");
+  if (n == 0) return PointMapScore{};
+  // The one scoring path (EstablishPairs scores every map with it too).
+  return ToScore(n, image, Score(MakeTables(geodesic, agd, hks, wks), image));
 }
 
 namespace {
@@ -542,10 +524,9 @@ void BoundedMapsOfRows(const Tables& tab, const std::vector<Row>& rows,
   BestInvolutions best;
   for (const auto& r : rows) {
     if (r.m.dmean <= options.max_mean_distortion) bounded->push_back(ToScore(tab.n, r.image, r.m));
-    if (!IsIdentity(tab.n, r.image)) {
-      PointMapScore s = ToScore(tab.n, r.image, r.m);
-      if (s.is_involution()) best.Offer(std::move(s));
-    }
+    bool involution = !IsIdentity(tab.n, r.image);
+    for (int i = 0; i < tab.n && involution; ++i) involution = r.image[r.image[i]] == i;
+    if (involution) best.Offer(ToScore(tab.n, r.image, r.m));
   }
   out->best_involutions = best.Take();
   std::sort(bounded->begin(), bounded->end(), ByDistortion);
