@@ -42,6 +42,9 @@ add_library(pcofm_cholmod INTERFACE)
 target_include_directories(pcofm_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(pcofm_cholmod INTERFACE ${CHOLMOD_LIBRARY})
 
+# Dense products through OpenBLAS where it is installed (cmake/blas.cmake).
+include(cmake/blas.cmake)
+
 # Warnings for our own targets only.
 add_library(pcofm_warnings INTERFACE)
 target_compile_options(pcofm_warnings INTERFACE -Wall -Wextra)

@@ -44,7 +44,16 @@ void PrintHelp(std::ostream& os) {
 
 }  // namespace
 
+#ifdef PCOFM_HAVE_OPENBLAS
+extern "C" void openblas_set_num_threads(int);
+#endif
+
 int main(int argc, char** argv) {
+#ifdef PCOFM_HAVE_OPENBLAS
+  // One BLAS thread: the pipeline runs its stages (and bench its jobs) on the cores,
+  // and the k x k products are too small to split (cmake/blas.cmake).
+  openblas_set_num_threads(1);
+#endif
   // Verbosity: -v / --verbose (1), -vv (2), or PCOFM_VERBOSE=N; the flags are taken
   // out of the arguments wherever they are. 0: warnings and errors only; 1: glog INFO
   // and VLOG(1); 2: also VLOG(2), which the solvers use for every iteration.

@@ -23,6 +23,9 @@ target_link_libraries(pcofm
   PRIVATE $<BUILD_INTERFACE:pcofm_warnings> $<BUILD_INTERFACE:Spectra::Spectra> CGAL::CGAL glog::glog
           $<BUILD_INTERFACE:nanoflann::nanoflann> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           LibLZMA::LibLZMA yaml-cpp $<BUILD_INTERFACE:pcofm_cholmod> Threads::Threads)
+if(PCOFM_BLAS_LIBRARY)
+  target_link_libraries(pcofm PRIVATE ${PCOFM_BLAS_LIBRARY})
+endif()
 get_target_property(_pcofm_type pcofm TYPE)
 if(_pcofm_type STREQUAL "STATIC_LIBRARY")
   target_link_libraries(pcofm INTERFACE $<INSTALL_INTERFACE:$<LINK_ONLY:pcofm::cholmod>>)

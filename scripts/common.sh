@@ -9,7 +9,7 @@ PCOFM_JOBS="${PCOFM_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 PCOFM_PACKAGES=(
   build-essential cmake pkg-config xz-utils
   libeigen3-dev libspectra-dev libceres-dev libgoogle-glog-dev libgflags-dev
-  libcgal-dev libsuitesparse-dev libnanoflann-dev liblzma-dev nlohmann-json3-dev libyaml-cpp-dev
+  libcgal-dev libopenblas-dev libsuitesparse-dev libnanoflann-dev liblzma-dev nlohmann-json3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-scipy
   python3-venv python3-pip python3-setuptools python3-wheel python3-distributed

@@ -65,6 +65,7 @@ ABLATION = {
     "retry_unreliable=false": "retry of an unreliable map with a relaxed D_iso bound",
     "pairs.selection=union": "largest involution (back to the paper's union of ambiguous maps)",
     "orientation_weight=0": "orientation-reversing terms in Eq. 6",
+    "compete_below=0": "candidates competing with a map of confidence below 0.95",
     "solver.name=ceres-lbfgs+solver.max_iterations=300+solver.start_iterations=0"
     "+solver.lbfgs_chart=orthonormal":
         "Eq. 6 solved to convergence (back to the default until December 2026: ceres-lbfgs "
@@ -204,6 +205,12 @@ def wall_clock(res):
         sec = sec * 60 + x
     u = re.search(r"User time \(seconds\): ([0-9.]+)", txt)
     return sec, float(u.group(1)) if u else None
+
+
+def confident_wrong(res, method):
+    """Maps at or below 75% that exit 0 (confidence >= min_confidence, 0.5)."""
+    return sum(rate(x, method) <= 0.75 and x["methods"][method].get("confidence", 0) >= 0.5
+               for x in res["shapes"] if method in x["methods"])
 
 
 def median(xs):
@@ -375,6 +382,34 @@ def main():
               f"| {median(solve_seconds(r, LIMITED)):.2f} |")
         w("")
 
+    alone = "ours+compete_below=0"
+    runs = [(lbl, r) for lbl, r in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk))
+            if r and alone in r["methods"]]
+    if runs:
+        w("## Candidates competing with a doubtful map, beside the one answer\n")
+        w("`ours` lets the other candidates (the invariant set's next involutions and "
+          "sign-pattern starts) compete when its map's confidence is below 0.95 "
+          "(`compete_below`, docs/pipeline.md); `compete_below=0` is the one answer of "
+          "Algorithm 1 (the default until December 2026). Same runs, same shapes. A "
+          "confident wrong answer is a map at or below 75% that exits 0 (confidence >= "
+          "`min_confidence`, 0.5). Times: load + preparation + the method, per shape.\n")
+        w("| run | ours rate | one answer rate | ours mesh | one answer mesh | shapes that "
+          "competed | shapes +5 pts | shapes -5 pts | confident wrong: ours | one answer "
+          "| median s: ours | one answer | sum min: ours | one answer |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for lbl, r in runs:
+            a_, b_ = stats(r["shapes"], "ours"), stats(r["shapes"], alone)
+            up = sum(rate(x, "ours") - rate(x, alone) > 0.05 for x in r["shapes"])
+            down = sum(rate(x, alone) - rate(x, "ours") > 0.05 for x in r["shapes"])
+            ran = sum("candidates" in x["methods"].get("ours", {}).get("stages", {})
+                      for x in r["shapes"])
+
+            ta, tb = times(r, "ours"), times(r, alone)
+            w(f"| {lbl} | {cell(a_)} | {cell(b_)} | {mcell(a_)} | {mcell(b_)} | {ran} | {up} "
+              f"| {down} | {confident_wrong(r, 'ours')} | {confident_wrong(r, alone)} | {median(ta):.1f} | "
+              f"{median(tb):.1f} | {sum(ta) / 60:.1f} | {sum(tb) / 60:.1f} |")
+        w("")
+
     w("## Targets\n")
     w("| target | measured | met |")
     w("|---|---|---|")
@@ -387,6 +422,11 @@ def main():
     if sk:
         s = stats(sk["shapes"], "ours")
         w(f"| SCAPE Kim: rate >= 92.0 | {s[0]:.1f}, {s[1]}/{s[2]} | {'yes' if s[0] >= 92 else 'no'} |")
+    cw = [(lbl, confident_wrong(r, "ours")) for lbl, r in (("TOSCA U", tu), ("TOSCA Kim", tk),
+                                                          ("SCAPE Kim", sk)) if r]
+    total = sum(n for _, n in cw)
+    w("| confident wrong answers (<= 75%, exit 0): 0 | "
+      + ", ".join(f"{lbl} {n}" for lbl, n in cw) + f" | {'yes' if total == 0 else 'no'} |")
     w("")
 
     w("## Confidence against correctness\n")

@@ -208,7 +208,9 @@ TEST(DetectSymmetry, RetryOnlyWhenUnreliableAndKeepsTheMoreConfidentMap) {
   bo.target_vertices = 1500;
   bo.seed = 2;
   const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
-  DetectOptions off = SmallOptions();
+  DetectOptions base = SmallOptions();
+  base.compete_below = 0;  // the retry alone (the candidates: the next test)
+  DetectOptions off = base;
   off.retry_unreliable = false;
   const SymmetryResult once = DetectSymmetry(blob, off);
   ASSERT_FALSE(once.reliable);
@@ -218,7 +220,7 @@ TEST(DetectSymmetry, RetryOnlyWhenUnreliableAndKeepsTheMoreConfidentMap) {
   relaxed.pairs.max_mean_distortion *= SmallOptions().retry_distortion_factor;
   const SymmetryResult second = DetectSymmetry(blob, relaxed);
 
-  const SymmetryResult r = DetectSymmetry(blob, SmallOptions());
+  const SymmetryResult r = DetectSymmetry(blob, base);
   EXPECT_TRUE(r.retried);
   EXPECT_EQ(r.retry_kept, second.confidence > once.confidence);
   EXPECT_EQ(r.confidence, std::max(once.confidence, second.confidence));
@@ -226,6 +228,39 @@ TEST(DetectSymmetry, RetryOnlyWhenUnreliableAndKeepsTheMoreConfidentMap) {
   EXPECT_EQ(std::count_if(r.timings.begin(), r.timings.end(),
                           [](const StageTime& t) { return t.name == "retry"; }),
             1);
+}
+
+// compete_below (on by default): a map less confident than the bar makes the other
+// candidates run; the chosen map competes with them and the most confident wins, so
+// the answer is never less confident than without them. A map at the bar is untouched
+// (the same as a confident map above it).
+TEST(DetectSymmetry, CandidatesCompeteBelowTheBarAndTheMostConfidentWins) {
+  BlobOptions bo;  // no exact symmetry: the one answer is doubtful
+  bo.target_vertices = 1500;
+  bo.seed = 2;
+  const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
+  DetectOptions alone = SmallOptions();
+  alone.compete_below = 0;
+  const SymmetryResult r0 = DetectSymmetry(blob, alone);
+  EXPECT_EQ(r0.candidates_tried, 0);
+  EXPECT_TRUE(r0.winner.empty());
+  ASSERT_LT(r0.confidence, SmallOptions().compete_below);
+
+  const SymmetryResult r = DetectSymmetry(blob, SmallOptions());
+  EXPECT_GE(r.candidates_tried, 2);  // the chosen map and at least one other
+  EXPECT_GE(r.confidence, r0.confidence);
+  if (r.winner.find(":chosen") != std::string::npos) {
+    EXPECT_EQ(r.vertex_map, r0.vertex_map);
+  }
+  EXPECT_EQ(std::count_if(r.timings.begin(), r.timings.end(),
+                          [](const StageTime& t) { return t.name == "candidates"; }),
+            1);
+
+  DetectOptions at_the_bar = SmallOptions();
+  at_the_bar.compete_below = r0.confidence;  // not below: no competition
+  const SymmetryResult same = DetectSymmetry(blob, at_the_bar);
+  EXPECT_EQ(same.candidates_tried, 0);
+  EXPECT_EQ(same.vertex_map, r0.vertex_map);
 }
 
 TEST(DetectSymmetry, PaperConfigurationAlsoWorks) {

@@ -19,7 +19,14 @@
 
 namespace py = pybind11;
 
+#ifdef PCOFM_HAVE_OPENBLAS
+extern "C" void openblas_set_num_threads(int);
+#endif
+
 PYBIND11_MODULE(_pcofm, m) {
+#ifdef PCOFM_HAVE_OPENBLAS
+  openblas_set_num_threads(1);  // as the CLI (app/main.cpp): the stages use the cores
+#endif
   m.doc() = "pcofm: global intrinsic reflectional symmetry of triangle meshes (C++ core)";
 
   // pcofm.Error(ValueError), with .subject and .problem.

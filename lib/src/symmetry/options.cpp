@@ -373,6 +373,7 @@ DetectOptions DetectOptions::Paper() {
   o.separate_parts.enabled = false;
   o.orientation_weight = 0;
   o.invariant_set.num_samples = 9;
+  o.compete_below = 0;
   return o;
 }
 

@@ -308,11 +308,12 @@ FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
 // kCandidates, the best m + 1 of them by ScoreHypothesis) and the min(kStarts, m) best
 // sign-pattern starts run the rest of Algorithm 1 (a candidate that is the chosen
 // map's own hypothesis or start is not run twice); the maps are ranked by confidence.
-// A candidate competes if it reverses orientation (a reflection, not a rotation) and
-// is not half the identity; `chosen` (the usual answer) is candidate 0, always
-// competes and wins ties. The most confident becomes the result; after it, a map is
-// listed if it is reliable and agrees with no map already listed (agreement < 1/2,
-// Agreement above).
+// A candidate competes if it reverses orientation (a reflection, not a rotation), is
+// not half the identity and keeps a stationary set (see `competes`); `chosen` (the usual answer) is
+// candidate 0, always competes and wins ties. The most confident becomes the result; after it, a
+// map is listed if it is reliable and agrees with no map already listed (agreement < 1/2, Agreement
+// above). With max_symmetries = 1 (compete_below), the candidates run in that order until one
+// competes at confidence >= compete_below.
 SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult chosen) {
   constexpr int kCandidates = 8, kStarts = 4;
   const auto t = Clock::now();
@@ -343,14 +344,37 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   }
   std::sort(scored.begin(), scored.end());
   if (static_cast<int>(scored.size()) > m + 1) scored.resize(m + 1);
+  const PreparedShape& ctx = d.shape();
+  // Every map but the chosen one must be a reflection to compete at all: it reverses
+  // orientation (a rotation does not), it is not half the identity (which can score a
+  // high confidence on a part), and it has a stationary set: at least kMinStationary
+  // of the vertices stay within eps. An intrinsic reflection fixes the curve its
+  // mirror cuts; the orientation-reversing involution without fixed points, the
+  // antipodal map of a near-spherical shape, which a sign-pattern start finds from
+  // the odd eigenfunctions, does not, and the verification (distortion, involution,
+  // orientation) cannot tell it from a mirror.
+  constexpr double kMinStationary = 0.01;
+  auto competes = [&](size_t i) {
+    const SymmetryResult& r = found[i];
+    if (i == 0) return true;
+    const double stationary = Agreement(ctx, r.vertex_map, {});
+    return r.orientation_reversal >= 0.5 && stationary >= kMinStationary && stationary < 0.5;
+  };
+  // One answer wanted (compete_below): the first competing map at or above the bar
+  // ends the search; the candidates after it are not run.
+  auto done = [&] {
+    return o.max_symmetries == 1 && found.size() > 1 &&
+           found.back().confidence >= o.compete_below && competes(found.size() - 1);
+  };
   for (const auto& [score, i] : scored) {
+    if (done()) break;
     if (i == 0 && skip_pairs_0 && !P1.pairs.empty()) continue;
     found.push_back(DetectFromPairs(d, P1, {hypotheses[i]}, 0.0));
     sources.push_back("pairs:" + std::to_string(i));
   }
-  if (o.use_fallback) {
+  if (o.use_fallback && !done()) {
     const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(std::min(kStarts, m), nullptr);
-    for (size_t i = skip_start_0 ? 1 : 0; i < starts.size(); ++i) {
+    for (size_t i = skip_start_0 ? 1 : 0; i < starts.size() && !done(); ++i) {
       found.push_back(DetectFromPairs(d, P1, {}, 0.0, &starts[i]));
       sources.push_back("fallback:" + std::to_string(i));
     }
@@ -359,19 +383,14 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return found[a].confidence > found[b].confidence; });
-  const PreparedShape& ctx = d.shape();
   std::vector<size_t> kept;
   for (size_t i : order) {
     if (static_cast<int>(kept.size()) >= o.max_symmetries) break;
-    const SymmetryResult& r = found[i];
-    // Every map but the chosen one must be a reflection to compete at all (a rotation
-    // or a map that is half the identity can score a high confidence on a part);
-    // after the first, a map must be reliable to be listed.
-    const bool reflection =
-        i == 0 || (r.orientation_reversal >= 0.5 && Agreement(ctx, r.vertex_map, {}) < 0.5);
-    if (!reflection || (!kept.empty() && !r.reliable)) continue;
+    // After the first, a map must be reliable to be listed.
+    if (!competes(i) || (!kept.empty() && !found[i].reliable)) continue;
     bool seen = false;
-    for (size_t j : kept) seen = seen || Agreement(ctx, r.vertex_map, found[j].vertex_map) >= 0.5;
+    for (size_t j : kept)
+      seen = seen || Agreement(ctx, found[i].vertex_map, found[j].vertex_map) >= 0.5;
     if (!seen) kept.push_back(i);
   }
   std::vector<FoundSymmetry> list;

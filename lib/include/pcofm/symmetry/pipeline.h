@@ -134,10 +134,10 @@ struct DetectOptions {
   // starts; each continuing one runs steps 1.3-3.1 and the verification.
   int max_symmetries = 1;
   // Candidates compete (beyond the paper): a map whose confidence is below this runs
-  // the candidates of max_symmetries = 2 as well, and the most confident map is
-  // returned (SymmetryResult::winner). 0: never (the default; docs/pipeline.md
-  // measures it on the shapes where the default doubts).
-  double compete_below = 0;
+  // the candidates of max_symmetries = 2 as well, in their order, until one reaches
+  // this confidence, and the most confident map is returned (SymmetryResult::winner;
+  // docs/pipeline.md measures it). 0: never (Paper()).
+  double compete_below = 0.95;
   int num_threads = 2;  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
@@ -292,12 +292,15 @@ struct SymmetryResult {
   // max_symmetries > 1: the distinct reflections found, most confident first (at most
   // max_symmetries); symmetries[0] is this result's own map. Two maps are the same
   // symmetry if half of the vertices' images agree within eps. A candidate that keeps
-  // orientation (a rotation) or is half the identity never competes (the one-answer
-  // map always does); after the first, unreliable maps are not listed.
-  // candidates_tried: how many maps competed. Empty and 0 when max_symmetries is 1.
+  // orientation (a rotation), is half the identity or fixes no vertex (an antipodal
+  // map) never competes (the one-answer map always does); after the first, unreliable
+  // maps are not listed.
+  // Empty when max_symmetries is 1.
   std::vector<FoundSymmetry> symmetries;
-  // Candidates ran (max_symmetries > 1 or compete_below): how many maps competed, and
-  // the source (as FoundSymmetry::source) of the one returned; 0 and "" otherwise.
+  // Candidates ran (max_symmetries > 1, or a map less confident than compete_below):
+  // how many maps competed (the chosen one included; with compete_below, those run
+  // until one reached the bar), and the source (as FoundSymmetry::source) of the one
+  // returned; 0 and "" otherwise.
   int candidates_tried = 0;
   std::string winner;
   std::vector<StageTime> timings;
