@@ -14,7 +14,11 @@
 set(PCOFM_BLAS AUTO CACHE STRING "Eigen's products through OpenBLAS: AUTO (if installed), ON, OFF")
 set_property(CACHE PCOFM_BLAS PROPERTY STRINGS AUTO ON OFF)
 set(PCOFM_BLAS_LIBRARY "")
-if(NOT PCOFM_BLAS STREQUAL "OFF")
+# The sanitized build (PCOFM_SANITIZE) keeps Eigen's own kernels: they are compiled
+# with the instrumentation, OpenBLAS's are not.
+if(PCOFM_SANITIZE AND PCOFM_BLAS STREQUAL "AUTO")
+  message(STATUS "pcofm: BLAS off in the sanitized build (Eigen's kernels are instrumented)")
+elseif(NOT PCOFM_BLAS STREQUAL "OFF")
   find_library(PCOFM_OPENBLAS_LIBRARY NAMES openblas)
   if(PCOFM_OPENBLAS_LIBRARY)
     set(PCOFM_BLAS_LIBRARY ${PCOFM_OPENBLAS_LIBRARY})

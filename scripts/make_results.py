@@ -207,6 +207,13 @@ def wall_clock(res):
     return sec, float(u.group(1)) if u else None
 
 
+def moved(res, a, b):
+    """(shapes where method a scores 5 points more than b, shapes where it scores 5 less)."""
+    up = sum(rate(x, a) - rate(x, b) > 0.05 for x in res["shapes"])
+    down = sum(rate(x, b) - rate(x, a) > 0.05 for x in res["shapes"])
+    return up, down
+
+
 def confident_wrong(res, method):
     """Maps at or below 75% that exit 0 (confidence >= min_confidence, 0.5)."""
     return sum(rate(x, method) <= 0.75 and x["methods"][method].get("confidence", 0) >= 0.5
@@ -373,8 +380,7 @@ def main():
         w("|---|---|---|---|---|---|---|---|---|---|---|")
         for lbl, r in runs:
             a_, b_ = stats(r["shapes"], "ours"), stats(r["shapes"], LIMITED)
-            up = sum(rate(x, "ours") - rate(x, LIMITED) > 0.05 for x in r["shapes"])
-            down = sum(rate(x, LIMITED) - rate(x, "ours") > 0.05 for x in r["shapes"])
+            up, down = moved(r, "ours", LIMITED)
             ca, cb = converged_counts(r, "ours"), converged_counts(r, LIMITED)
             conv = lambda c: "-" if c[1] == 0 else f"{c[0]}/{c[1]}"
             w(f"| {lbl} | {cell(a_)} | {cell(b_)} | {mcell(a_)} | {mcell(b_)} | {up} | {down} "
@@ -399,8 +405,7 @@ def main():
         w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for lbl, r in runs:
             a_, b_ = stats(r["shapes"], "ours"), stats(r["shapes"], alone)
-            up = sum(rate(x, "ours") - rate(x, alone) > 0.05 for x in r["shapes"])
-            down = sum(rate(x, alone) - rate(x, "ours") > 0.05 for x in r["shapes"])
+            up, down = moved(r, "ours", alone)
             ran = sum("candidates" in x["methods"].get("ours", {}).get("stages", {})
                       for x in r["shapes"])
 
