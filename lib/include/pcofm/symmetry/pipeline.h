@@ -292,9 +292,9 @@ struct SymmetryResult {
   // max_symmetries > 1: the distinct reflections found, most confident first (at most
   // max_symmetries); symmetries[0] is this result's own map. Two maps are the same
   // symmetry if half of the vertices' images agree within eps. A candidate that keeps
-  // orientation (a rotation), is half the identity or fixes no vertex (an antipodal
-  // map) never competes (the one-answer map always does); after the first, unreliable
-  // maps are not listed.
+  // orientation (a rotation), is half the identity or fixes fewer than 1% of the
+  // vertices (an antipodal map) never competes (the one-answer map always does); after
+  // the first, unreliable maps are not listed.
   // Empty when max_symmetries is 1.
   std::vector<FoundSymmetry> symmetries;
   // Candidates ran (max_symmetries > 1, or a map less confident than compete_below):
