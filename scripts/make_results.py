@@ -364,8 +364,8 @@ def main():
         w("| mesh rate | " + " | ".join(mcell(s) for s in st) + " | " +
           " | ".join(PAPER_T4[3:]) + " |\n")
 
-    runs = [(lbl, r) for lbl, r in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk))
-            if r and LIMITED in r["methods"]]
+    all_runs = [(lbl, r) for lbl, r in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)) if r]
+    runs = [(lbl, r) for lbl, r in all_runs if LIMITED in r["methods"]]
     if runs:
         w("## Eq. 6 solved to convergence, beside the 300-iteration limit\n")
         w("`ours` solves C1 and C2 with `riemannian-trust-region` to a relative Riemannian "
@@ -389,8 +389,7 @@ def main():
         w("")
 
     alone = "ours+compete_below=0"
-    runs = [(lbl, r) for lbl, r in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk))
-            if r and alone in r["methods"]]
+    runs = [(lbl, r) for lbl, r in all_runs if alone in r["methods"]]
     if runs:
         w("## Candidates competing with a doubtful map, beside the one answer\n")
         w("`ours` lets the other candidates (the invariant set's next involutions and "
