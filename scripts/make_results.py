@@ -455,6 +455,9 @@ def main():
         cpu = "-" if not wc or wc[1] is None else f"{wc[1] / 60:.1f} min"
         w(f"| {lbl} | {len(res['shapes'])} | {', '.join(label(m) for m in res['methods'])} | {wcs} | {cpu} | "
           f"{median(t):.1f} s | {sum(t) / 60:.1f} min |")
+    if any(res and not wall_clock(res) for res in (tu, tk, sk)):
+        w("\n`-`: no /usr/bin/time log next to the run's directory (DIR.log), e.g. a run "
+          "finished in parts with `--resume`; the per-shape times are complete.")
     w("\nThe paper reports 67.1 min for all TOSCA shapes with its MATLAB implementation, and "
       "365.5 min for Blended Intrinsic Maps (C++). `ours, sum over shapes` is the time one "
       "process spends per shape (load, preparation, the method) added over the shapes; "
