@@ -1,7 +1,11 @@
-# Header-only ceres::Manifold implementations.
-add_library(pcofm_manifolds INTERFACE)
+# ceres::Manifold implementations (pcofm::manifolds). Compiled once here: the
+# header includes only Eigen/Core and ceres/manifold.h (inline, its Eigen
+# decompositions cost every including file about 12 s of compile time).
+add_library(pcofm_manifolds src/orthogonal_group.cpp)
 add_library(pcofm::manifolds ALIAS pcofm_manifolds)
-target_include_directories(pcofm_manifolds INTERFACE
+target_compile_features(pcofm_manifolds PUBLIC cxx_std_17)
+target_include_directories(pcofm_manifolds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(pcofm_manifolds INTERFACE Ceres::ceres Eigen3::Eigen)
+target_link_libraries(pcofm_manifolds PUBLIC Ceres::ceres Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:pcofm_warnings> glog::glog)

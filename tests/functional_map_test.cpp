@@ -8,6 +8,8 @@
 #include <memory>
 #include <random>
 
+#include <Eigen/QR>
+
 #include "pcofm/error.h"
 #include "pcofm/fmap/residuals.h"
 

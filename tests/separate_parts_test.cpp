@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "pcofm/error.h"
 #include "pcofm/geometry/laplacian.h"
 #include "pcofm/symmetry/pipeline.h"

@@ -8,6 +8,9 @@
 #include <memory>
 #include <random>
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+
 #include "pcofm/error.h"
 
 namespace pcofm {

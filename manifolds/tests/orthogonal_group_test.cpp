@@ -6,6 +6,9 @@
 
 #include <random>
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+
 namespace pcofm {
 namespace {
 

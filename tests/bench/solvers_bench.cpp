@@ -21,6 +21,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/LU>
 #include <Eigen/QR>
 
 #include "pcofm/fmap/solvers.h"
