@@ -4,7 +4,7 @@
 # project, see docs/shapes.md), whose true symmetry is known.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
-pcofm_install_deps
+pcofm_install_deps --build-only
 pcofm_build_targets pcofm_cli  # only the library and the CLI; scripts/test.sh builds the rest
 PCOFM="$PCOFM_BUILD_DIR/bin/pcofm"
 DATA="$PCOFM_ROOT/examples/data"
