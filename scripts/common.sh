@@ -49,16 +49,21 @@ pcofm_configure() {
 
 # Everything (scripts/test.sh: the tests and the Python module are part of CI), or
 # the given targets only: `pcofm_build_targets pcofm_cli` is what scripts/demo.sh
-# needs (the library and the CLI; configured without the tests and the module, whose
-# packages it does not install). Both use the same tree and cache: the options
-# change no compile flag, so test.sh after demo.sh only builds the rest.
+# needs (the library and the CLI; a new tree is configured without the tests and the
+# module, whose packages demo.sh does not install; an existing tree keeps its
+# options). Both use the same tree and cache: the options change no compile flag,
+# so test.sh after demo.sh only builds the rest.
 pcofm_build() {
   pcofm_configure -DPCOFM_BUILD_TESTS=ON -DPCOFM_BUILD_PYTHON=ON "$@"
   cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS"
 }
 
 pcofm_build_targets() {
-  pcofm_configure -DPCOFM_BUILD_TESTS=OFF -DPCOFM_BUILD_PYTHON=OFF
+  if [[ -f "$PCOFM_BUILD_DIR/CMakeCache.txt" ]]; then
+    pcofm_configure
+  else
+    pcofm_configure -DPCOFM_BUILD_TESTS=OFF -DPCOFM_BUILD_PYTHON=OFF
+  fi
   local t
   for t in "$@"; do cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS" --target "$t"; done
 }
