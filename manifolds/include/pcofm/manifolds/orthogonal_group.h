@@ -61,7 +61,8 @@
 //  - The behaviour for X not orthogonal is unspecified (Plus still returns X * Q).
 //
 // The member functions are compiled once, in the pcofm::manifolds library
-// (manifolds/src/orthogonal_group.cpp); this header includes only Eigen/Core.
+// (manifolds/src/orthogonal_group.cpp); this header includes only ceres/manifold.h and
+// Eigen/Core (the inline LU and eigensolver cost every including file ~12 s of compile).
 #pragma once
 
 #include <ceres/manifold.h>
