@@ -1,6 +1,6 @@
-# ceres::Manifold implementations (pcofm::manifolds). Compiled once here: the
-# header includes only Eigen/Core and ceres/manifold.h (inline, its Eigen
-# decompositions cost every including file about 12 s of compile time).
+# ceres::Manifold implementations (pcofm::manifolds), compiled once here. The
+# headers include only ceres/manifold.h and Eigen/Core: inline, the Eigen LU and
+# eigensolver bodies cost every including file about 12 s of compile time.
 add_library(pcofm_manifolds src/orthogonal_group.cpp)
 add_library(pcofm::manifolds ALIAS pcofm_manifolds)
 target_compile_features(pcofm_manifolds PUBLIC cxx_std_17)

@@ -446,16 +446,16 @@ def main():
       "is the steadier figure.\n")
     w("| run | shapes | methods | wall clock | CPU (user) | ours per shape, median | ours, sum over shapes |")
     w("|---|---|---|---|---|---|---|")
-    for lbl, res in (("TOSCA U", tu), ("TOSCA Kim", tk), ("SCAPE Kim", sk)):
-        if not res:
-            continue
+    no_log = False
+    for lbl, res in all_runs:
         wc = wall_clock(res)
+        no_log = no_log or not wc
         t = times(res, "ours")
         wcs = "-" if not wc else f"{wc[0] / 60:.1f} min"
         cpu = "-" if not wc or wc[1] is None else f"{wc[1] / 60:.1f} min"
         w(f"| {lbl} | {len(res['shapes'])} | {', '.join(label(m) for m in res['methods'])} | {wcs} | {cpu} | "
           f"{median(t):.1f} s | {sum(t) / 60:.1f} min |")
-    if any(res and not wall_clock(res) for res in (tu, tk, sk)):
+    if no_log:
         w("\n`-`: no /usr/bin/time log next to the run's directory (DIR.log), e.g. a run "
           "finished in parts with `--resume`; the per-shape times are complete.")
     w("\nThe paper reports 67.1 min for all TOSCA shapes with its MATLAB implementation, and "
