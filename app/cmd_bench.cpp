@@ -67,7 +67,10 @@ d(T(u), u'); a shape's correspondence rate is the fraction of points with error
                       wen-yin      paper with the Wen-Yin solver
                     METHOD+NAME=VALUE+... adds option overrides, e.g.
                       ours+lambda=0.01+num_hypotheses=1
-                    methods share each shape's basis and descriptors
+                    methods share each shape's basis and descriptors (a
+                    method whose basis.*, hks.*, wks.*, agd.* or sdf.* differ
+                    from the first method's prepares the shape again, timed
+                    as own_prepare_seconds)
   --jobs N          shapes processed in parallel (default 1)
   --out DIR         results directory (default bench-<dataset>-<gt>)
   --shard I/N       only shapes i with i % N == I (0-based), for job arrays
@@ -150,7 +153,18 @@ std::string FormatTime(double s) {
   return buf;
 }
 
-// One shape: prepare once, run every method, evaluate every map.
+// The options PrepareShape reads (clean-up, basis, descriptors), as one string:
+// methods that agree on it share the prepared shape.
+std::string PreparationKey(const DetectOptions& o) {
+  const json j = json::parse(DetectOptionsToJson(o, -1));
+  json key = json::object();
+  for (const char* group : {"clean", "basis", "hks", "wks", "agd", "sdf"}) key[group] = j.at(group);
+  return key.dump();
+}
+
+// One shape: prepare once per distinct preparation (a method whose basis or
+// descriptor options differ from the first method's gets its own), run every method,
+// evaluate every map.
 json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
               const DetectOptions& base, const std::string& numbering) {
   using Clock = std::chrono::steady_clock;
@@ -165,7 +179,11 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
   j["faces"] = mesh.num_faces();
   j["load_seconds"] = load;
   auto t1 = Clock::now();
-  PreparedShape prepared = PrepareShape(mesh, base);
+  // The shared preparation is the first method's (the others that agree with it on
+  // the preparation options use it too).
+  DetectOptions first = base;
+  if (!methods.empty()) methods.front().apply(&first);
+  PreparedShape prepared = PrepareShape(mesh, first);
   j["prepare_seconds"] = std::chrono::duration<double>(Clock::now() - t1).count();
   json prep = json::object();
   for (const auto& s : prepared.timings) prep[s.name] = s.seconds;
@@ -222,13 +240,33 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
   j["num_pairs"] = pairs.size();
 
   json results = json::object();
+  const std::string base_key = PreparationKey(first);
+  std::map<std::string, PreparedShape> other_preparations;
   for (const auto& m : methods) {
     json r;
     DetectOptions o = base;
     m.apply(&o);
     try {
+      const PreparedShape* shape_prep = &prepared;
+      const std::string key = PreparationKey(o);
+      if (key != base_key) {
+        if (json::parse(key).at("clean") != json::parse(base_key).at("clean"))
+          throw Error(m.name,
+                      "clean.* options must be the same for every method (the maps are "
+                      "scored on one cleaned mesh)");
+        auto it = other_preparations.find(key);
+        if (it == other_preparations.end()) {
+          const auto tp = Clock::now();
+          it = other_preparations.emplace(key, PrepareShape(mesh, o)).first;
+          json own = json::object();
+          for (const auto& s : it->second.timings) own[s.name] = s.seconds;
+          r["own_prepare_seconds"] = std::chrono::duration<double>(Clock::now() - tp).count();
+          r["own_prepare_stages"] = own;
+        }
+        shape_prep = &it->second;
+      }
       const auto tm = Clock::now();
-      const SymmetryResult res = DetectSymmetry(prepared, o);
+      const SymmetryResult res = DetectSymmetry(*shape_prep, o);
       r["seconds"] = std::chrono::duration<double>(Clock::now() - tm).count();
       std::vector<int> T(c.mesh.V.rows());
       for (size_t v = 0; v < T.size(); ++v) {
@@ -259,6 +297,9 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
       r["confidence"] = res.confidence;
       r["reliable"] = res.reliable;
       r["path"] = res.path;
+      r["basis"] = {{"method", res.basis_method},
+                    {"coarse_size", res.basis_coarse_size},
+                    {"max_residual", res.basis_residual}};
       r["retried"] = res.retried;
       r["retry_kept"] = res.retry_kept;
       r["hypothesis"] = res.hypothesis;

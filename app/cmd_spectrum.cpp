@@ -1,4 +1,4 @@
-// pcofm spectrum MESH [--k N] [--normalization mass|none] [--solver S] [--json]:
+// pcofm spectrum MESH [--k N] [--normalization mass|none] [--solver S] [--method M] [--json]:
 // the first Laplace-Beltrami eigenvalues of a mesh and the time they took.
 #include <chrono>
 #include <cstdio>
@@ -20,7 +20,8 @@ namespace {
 
 const char kUsage[] =
     R"(usage: pcofm spectrum MESH [--k N] [--normalization mass|none]
-                      [--solver cholmod|ldlt|sparselu] [--no-clean] [--json] [--quiet]
+                      [--solver cholmod|ldlt|sparselu] [--method M]
+                      [--no-clean] [--json] [--quiet]
 
 Loads MESH, cleans it (as the pipeline does: degenerate and duplicate faces,
 isolated vertices and all but the largest component removed, non-manifold
@@ -35,6 +36,9 @@ options:
   --solver S            shift-invert factorisation: cholmod (default, CHOLMOD
                         supernodal), ldlt (Eigen SimplicialLDLT) or sparselu
                         (Spectra's own SymShiftInvert, the reference)
+  --method M            exact (default: shift-invert Lanczos), coarse-to-fine
+                        (approximate: a coarse eigenbasis refined on the mesh,
+                        docs/geometry.md), or auto (the pipeline's rule, by size)
   --no-clean            use the mesh as loaded
   --json                print one JSON object instead of the table
   --quiet               no progress on stderr
@@ -48,6 +52,7 @@ int RunSpectrum(const std::vector<std::string>& args) {
   const int k = parser.Int("--k", 100);
   const std::string norm = parser.Value("--normalization", "mass");
   const std::string solver = parser.Value("--solver", "cholmod");
+  const std::string method = parser.Value("--method", "exact");
   const bool no_clean = parser.Flag("--no-clean");
   const bool json = parser.Flag("--json");
   const bool quiet = parser.Flag("--quiet");
@@ -70,6 +75,15 @@ int RunSpectrum(const std::vector<std::string>& args) {
     options.solver = ShiftInvertSolver::kSparseLU;
   } else {
     throw Error("--solver", "expected cholmod, ldlt or sparselu, got '" + solver + "'");
+  }
+  if (method == "exact") {
+    options.method = EigenbasisMethod::kExact;
+  } else if (method == "coarse-to-fine") {
+    options.method = EigenbasisMethod::kCoarseToFine;
+  } else if (method == "auto") {
+    options.method = EigenbasisMethod::kAuto;
+  } else {
+    throw Error("--method", "expected exact, coarse-to-fine or auto, got '" + method + "'");
   }
   if (k < 1) throw Error("--k", "must be at least 1");
 
@@ -110,6 +124,9 @@ int RunSpectrum(const std::vector<std::string>& args) {
     j["ncv"] = basis.ncv;
     j["restarts"] = basis.iterations;
     j["operations"] = basis.operations;
+    j["method"] = basis.coarse_size > 0 ? "coarse-to-fine" : "exact";
+    j["coarse_size"] = basis.coarse_size;
+    j["max_residual"] = basis.max_residual;
     j["laplacian_seconds"] = laplacian_s;
     j["eigensolve_seconds"] = eigen_s;
     j["eigenvalues"] = std::vector<double>(basis.eigenvalues.data(),
@@ -120,8 +137,14 @@ int RunSpectrum(const std::vector<std::string>& args) {
   std::printf("file           %s\n", path.c_str());
   std::printf("vertices       %d\n", mesh.num_vertices());
   std::printf("normalization  %s\n", norm.c_str());
-  std::printf("solver         %s (ncv %d, %d restarts, %d solves)\n", solver.c_str(), basis.ncv,
-              basis.iterations, basis.operations);
+  if (basis.coarse_size > 0)
+    std::printf(
+        "method         coarse-to-fine (%d coarse unknowns, %d iterations, %d solves, "
+        "largest relative residual %.2g)\n",
+        basis.coarse_size, basis.iterations, basis.operations, basis.max_residual);
+  else
+    std::printf("solver         %s (ncv %d, %d restarts, %d solves)\n", solver.c_str(), basis.ncv,
+                basis.iterations, basis.operations);
   std::printf("time           %.3f s (Laplacian %.3f s, eigensolve %.3f s)\n",
               laplacian_s + eigen_s, laplacian_s, eigen_s);
   std::printf("%5s  %s\n", "i", "eigenvalue");

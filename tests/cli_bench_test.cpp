@@ -106,6 +106,25 @@ TEST(CliBench, ManifestBenchmarksAnyDataSetWithPairs) {
     EXPECT_EQ(r["class"], std::string(name).substr(0, std::string(name).size() - 2));
     EXPECT_GE(r["methods"]["ours"]["rate"].get<double>(), 0.9) << name;
   }
+  // A method that changes the basis gets its own preparation (not the shared basis of
+  // the others); one that changes the clean-up is refused, for that method only.
+  const std::string cmd2 = std::string(PCOFM_CLI) + " bench --manifest " + dir.File("m.csv") +
+                           " --methods ours,ours+basis.k=30,ours+clean.orient_faces=false"
+                           " --only animal_1 --quiet --set basis.k=40 --out " +
+                           dir.File("R2");
+  ASSERT_EQ(testing::RunCommand(cmd2, &out, &err), 0) << err;
+  {
+    const json m = ShapeResult(dir.File("R2"), "animal_1")["methods"];
+    EXPECT_FALSE(m["ours"].contains("own_prepare_seconds"));
+    ASSERT_TRUE(m["ours+basis.k=30"].contains("own_prepare_seconds")) << m.dump();
+    EXPECT_GT(m["ours+basis.k=30"]["own_prepare_stages"]["basis"].get<double>(), 0.0);
+    EXPECT_FALSE(m["ours+basis.k=30"]["failed"].get<bool>());
+    EXPECT_GE(m["ours+basis.k=30"]["rate"].get<double>(), 0.9);
+    EXPECT_TRUE(m["ours+clean.orient_faces=false"]["failed"].get<bool>());
+    EXPECT_NE(m["ours+clean.orient_faces=false"]["error"].get<std::string>().find(
+                  "clean.* options must be the same for every method"),
+              std::string::npos);
+  }
   // Errors name the manifest's line.
   testing::WriteFile(dir.File("bad.csv"), "mesh,class\nscans/animal_1.off.xz,animal\n");
   EXPECT_EQ(testing::RunCommand(std::string(PCOFM_CLI) + " bench --manifest " +

@@ -50,6 +50,25 @@ TEST(CliSpectrum, TableAndNormalizationNone) {
   EXPECT_THAT(out, HasSubstr("time           "));
 }
 
+TEST(CliSpectrum, CoarseToFineMethod) {
+  // Level 5 (10,242 vertices) is big enough for a coarse problem at k = 10.
+  TempDir dir;
+  SaveMesh(dir.File("sphere.off"), MakeIcosphere(5, 2.0));
+  std::string out, err;
+  ASSERT_EQ(RunCommand(kCli + " spectrum --k 10 --json --quiet --method coarse-to-fine " +
+                           dir.File("sphere.off"),
+                       &out, &err),
+            0)
+      << err;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["method"], "coarse-to-fine");
+  EXPECT_GT(j["coarse_size"].get<int>(), 0);
+  EXPECT_LE(j["max_residual"].get<double>(), 0.15);
+  for (int i = 1; i <= 3; ++i) EXPECT_NEAR(j["eigenvalues"][i].get<double>(), 0.5, 0.005);
+  EXPECT_EQ(RunCommand(kCli + " spectrum --method fast " + dir.File("sphere.off"), &out, &err), 1);
+  EXPECT_EQ(err, "pcofm: --method: expected exact, coarse-to-fine or auto, got 'fast'\n");
+}
+
 TEST(CliSpectrum, BadInputIsOneLine) {
   TempDir dir;
   SaveMesh(dir.File("tiny.off"), MakeIcosphere(0, 1.0));  // 12 vertices

@@ -204,6 +204,12 @@ void BindGeometry(py::module_& m) {
                              [](const Eigenbasis& b) { return ToNumpy(b.eigenvectors); })
       .def_property_readonly("weights", [](const Eigenbasis& b) { return ToNumpy(b.weights); })
       .def_property_readonly("k", &Eigenbasis::k)
+      .def_property_readonly(
+          "coarse_size", [](const Eigenbasis& b) { return b.coarse_size; },
+          "coarse-to-fine: the coarse problem's size (0: the exact solver)")
+      .def_property_readonly(
+          "max_residual", [](const Eigenbasis& b) { return b.max_residual; },
+          "coarse-to-fine: the largest relative residual of the pairs")
       .def_property_readonly("num_vertices",
                              [](const Eigenbasis& b) { return b.eigenvectors.rows(); })
       .def(

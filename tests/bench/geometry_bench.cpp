@@ -95,6 +95,7 @@ void BM_Eigenbasis(benchmark::State& state) {
   REQUIRE_DATA(state);
   pcofm::EigenbasisOptions o;
   o.k = 100;
+  o.method = pcofm::EigenbasisMethod::kExact;  // eigenbasis_bench compares coarse-to-fine
   o.solver = static_cast<pcofm::ShiftInvertSolver>(state.range(0));
   o.ncv = static_cast<int>(state.range(1));
   o.normalization = static_cast<pcofm::LaplacianNormalization>(state.range(2));

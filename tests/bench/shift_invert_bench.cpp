@@ -92,6 +92,27 @@ BENCHMARK(BM_Solve50)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// One solve with 128 right-hand sides (a block of the coarse-to-fine eigensolver),
+// on the calling thread.
+void BM_Solve128Block(benchmark::State& state) {
+  if (!Operator()) return state.SkipWithError("no benchmark data (michael0)");
+  const int backend = static_cast<int>(state.range(0));
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(Operator()->rows(), 128);
+  Eigen::MatrixXd X;
+  const pcofm::internal::SparseCholesky c(
+      *Operator(), static_cast<pcofm::internal::CholeskyBackend>(backend), "bench");
+  for (auto _ : state) X = c.Solve(B);
+  benchmark::DoNotOptimize(X.data());
+}
+BENCHMARK(BM_Solve128Block)
+    ->ArgName("backend")
+    ->DenseRange(0, 1)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

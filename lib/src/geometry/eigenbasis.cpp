@@ -16,9 +16,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "geometry/eigenbasis_internal.h"
 #include "geometry/sparse_cholesky.h"
 #include "mesh/mesh_checks.h"
 #include "pcofm/error.h"
+#include "pcofm/geometry/coarse_to_fine_eigenbasis.h"
 #include "pcofm/geometry/laplacian.h"
 
 namespace pcofm {
@@ -97,11 +99,18 @@ void RunSolver(Solver& eigs, const EigenbasisOptions& options, Eigenbasis* out) 
                 "eigensolver did not converge (" + std::to_string(out->iterations) + " restarts)");
 }
 
-// Ascending order, and each eigenvector's entry of largest magnitude made positive.
-// Entries within a relative 1e-6 of the largest magnitude count as tied and the
-// lowest index wins: an odd eigenfunction of a mirror-symmetric mesh has two
-// entries of equal magnitude and opposite sign, and rounding must not decide.
-void Canonicalize(Eigenbasis* b) {
+}  // namespace
+
+Eigen::MatrixXd Eigenbasis::Project(const Eigen::MatrixXd& f, int k_use) const {
+  if (k_use < 0) k_use = k();
+  if (k_use > k()) throw Error("k", "more basis functions requested than the basis holds");
+  if (f.rows() != eigenvectors.rows()) throw Error("f", "function must have one row per vertex");
+  return eigenvectors.leftCols(k_use).transpose() * (weights.asDiagonal() * f);
+}
+
+namespace internal {
+
+void CanonicalizeEigenbasis(Eigenbasis* b) {
   const int k = b->k();
   std::vector<int> order(k);
   std::iota(order.begin(), order.end(), 0);
@@ -121,17 +130,8 @@ void Canonicalize(Eigenbasis* b) {
   b->eigenvectors = std::move(vectors);
 }
 
-}  // namespace
-
-Eigen::MatrixXd Eigenbasis::Project(const Eigen::MatrixXd& f, int k_use) const {
-  if (k_use < 0) k_use = k();
-  if (k_use > k()) throw Error("k", "more basis functions requested than the basis holds");
-  if (f.rows() != eigenvectors.rows()) throw Error("f", "function must have one row per vertex");
-  return eigenvectors.leftCols(k_use).transpose() * (weights.asDiagonal() * f);
-}
-
-Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
-                             const EigenbasisOptions& options) {
+void CheckEigenbasisInput(const SpMat& W, const Eigen::VectorXd& mass,
+                          const EigenbasisOptions& options) {
   const Eigen::Index n = W.rows();
   if (W.cols() != n) throw Error("W", "stiffness matrix must be square");
   {
@@ -153,11 +153,19 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
   if (options.sigma > 0) throw Error("sigma", "shift must be negative (or 0 for automatic)");
   if (!(options.tolerance > 0)) throw Error("tolerance", "tolerance must be positive");
   if (options.max_iterations < 1) throw Error("max_iterations", "must be at least 1");
+}
 
+double EigenbasisShift(const Eigen::VectorXd& weights, const EigenbasisOptions& options) {
+  return options.sigma != 0 ? options.sigma : -1e-3 / weights.sum();
+}
+
+Eigenbasis ComputeExactEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
+                                  const EigenbasisOptions& options) {
+  const Eigen::Index n = W.rows();
+  const bool lumped = options.normalization == LaplacianNormalization::kLumpedMass;
   Eigenbasis out;
   out.weights = lumped ? mass : Eigen::VectorXd::Ones(n);
-  const double trace_b = out.weights.sum();
-  const double sigma = options.sigma != 0 ? options.sigma : -1e-3 / trace_b;
+  const double sigma = EigenbasisShift(out.weights, options);
   const int k = options.k;
   const int ncv = options.ncv != 0
                       ? options.ncv
@@ -263,10 +271,22 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
   }
   if (out.eigenvalues.size() != k || !out.eigenvalues.allFinite() || !out.eigenvectors.allFinite())
     throw Error("eigenbasis", "eigensolver returned invalid values");
-  Canonicalize(&out);
+  CanonicalizeEigenbasis(&out);
   VLOG(1) << "eigenbasis: n=" << n << " k=" << k << " ncv=" << ncv << " sigma=" << sigma
           << " restarts=" << out.iterations << " ops=" << out.operations;
   return out;
+}
+
+}  // namespace internal
+
+Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
+                             const EigenbasisOptions& options) {
+  internal::CheckEigenbasisInput(W, mass, options);
+  const bool approximate =
+      options.method == EigenbasisMethod::kCoarseToFine ||
+      (options.method == EigenbasisMethod::kAuto && W.rows() >= options.approximate_above);
+  if (approximate) return ComputeCoarseToFineEigenbasis(W, mass, options);
+  return internal::ComputeExactEigenbasis(W, mass, options);
 }
 
 Eigenbasis ComputeEigenbasis(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,

@@ -155,6 +155,9 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   result.repairs = ctx.cleaned.repairs;
   result.num_vertices = static_cast<int>(ctx.V.rows());
   result.num_faces = static_cast<int>(ctx.F.rows());
+  result.basis_method = ctx.basis.coarse_size > 0 ? "coarse-to-fine" : "exact";
+  result.basis_coarse_size = ctx.basis.coarse_size;
+  result.basis_residual = ctx.basis.max_residual;
   result.max_geodesic_distance = ctx.max_geodesic_distance / ctx.scale;
   result.eps_sdf = d.eps_sdf();
   result.invariant_set = d.invariant_set();

@@ -111,6 +111,9 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
     j["candidates_tried"] = r.candidates_tried;
     j["winner"] = r.winner;
   }
+  j["basis"] = {{"method", r.basis_method},
+                {"coarse_size", r.basis_coarse_size},
+                {"max_residual", r.basis_residual}};
   j["objective"] = r.objective;
   j["orthogonality_error"] = r.orthogonality_error;
   j["confidence"] = r.confidence;

@@ -8,6 +8,15 @@
 // operator is D (W - sigma B)^-1 D: Lanczos then needs no B inner products, and
 // phi = D^-1 z is B-orthonormal. kSparseLU is Spectra's own generalised
 // SymGEigsShiftSolver with SymShiftInvert, unchanged, as the reference.
+// With method kCoarseToFine (or kAuto on a mesh of at least approximate_above
+// vertices) the basis is approximate: the exact solver runs on a Galerkin coarse
+// problem (smoothed aggregation of the mesh graph, about #V / coarse_to_fine.ratio
+// unknowns), its eigenvectors are prolonged to the mesh and refined there by
+// block shift-invert subspace iteration with Rayleigh-Ritz
+// (geometry/coarse_to_fine_eigenbasis.h gives the maths). The result is still
+// B-orthonormal with Phi^T W Phi = diag(eigenvalues) (Ritz pairs), and each
+// pair's relative residual ||W phi - lambda B phi||_{B^-1} / (lambda - sigma) is at
+// most coarse_to_fine.tolerance.
 // Lumped mass is the default: its eigenvalues approximate the continuous
 // Laplace-Beltrami ones at any resolution (l(l+1)/r^2 on a sphere), whereas W's
 // own eigenvalues scale with the vertex areas (4x smaller for each icosphere
@@ -45,8 +54,37 @@ enum class ShiftInvertSolver {
   kSparseLU,        // Spectra's default SymShiftInvert (Eigen::SparseLU), the reference
 };
 
+enum class EigenbasisMethod {
+  kExact,         // shift-invert Lanczos on the mesh (the reference)
+  kCoarseToFine,  // coarse Galerkin eigenbasis refined on the mesh (approximate)
+  kAuto,          // kCoarseToFine from approximate_above vertices on, else kExact
+};
+
+// The coarse-to-fine eigenbasis (geometry/coarse_to_fine_eigenbasis.h).
+struct CoarseToFineOptions {
+  double ratio = 16;        // mesh vertices per coarse unknown, about
+  int extra = 0;            // Ritz pairs kept beyond k (0: automatic, max(10, k / 4))
+  double tolerance = 0.15;  // relative residual every returned pair meets
+  int max_iterations = 8;   // subspace iterations on the mesh, at most
+};
+
+template <class Fields>  // pcofm/option_fields.h
+void DeclareFields(Fields& f, CoarseToFineOptions& o) {
+  f.Double("ratio", &o.ratio, "mesh vertices per coarse unknown", Bounds::AtLeast(2));
+  f.Int("extra", &o.extra, "Ritz pairs beyond k (0: max(10, k / 4))", Bounds::AtLeast(0));
+  f.Double("tolerance", &o.tolerance, "relative residual of every returned pair",
+           Bounds::Above(0, 1));
+  f.Int("max_iterations", &o.max_iterations, "subspace iterations on the mesh, at most",
+        Bounds::AtLeast(1));
+}
+
 struct EigenbasisOptions {
   int k = 100;
+  // kAuto from 20,000 vertices on: there the approximate basis halves the basis's
+  // time at the same benchmark rates (docs/geometry.md, "Coarse-to-fine eigenbasis").
+  EigenbasisMethod method = EigenbasisMethod::kAuto;
+  int approximate_above = 20000;  // kAuto: vertices from which kCoarseToFine runs
+  CoarseToFineOptions coarse_to_fine;
   LaplacianNormalization normalization = LaplacianNormalization::kLumpedMass;
   ShiftInvertSolver solver = ShiftInvertSolver::kSimplicialLDLT;
   // Lanczos subspace size, k < ncv <= #V; 0 = automatic: max(20, 2.5 k), the
@@ -71,6 +109,14 @@ struct EigenbasisOptions {
 template <class Fields>  // pcofm/option_fields.h
 void DeclareFields(Fields& f, EigenbasisOptions& o) {
   f.Int("k", &o.k, "number of Laplace-Beltrami eigenpairs", Bounds::Between(1, 100000));
+  f.Choice("method", &o.method,
+           "exact: Lanczos on the mesh; coarse-to-fine: approximate; auto: by mesh size",
+           {{"exact", EigenbasisMethod::kExact},
+            {"coarse-to-fine", EigenbasisMethod::kCoarseToFine},
+            {"auto", EigenbasisMethod::kAuto}});
+  f.Int("approximate_above", &o.approximate_above,
+        "auto: coarse-to-fine on meshes of at least this many vertices", Bounds::AtLeast(0));
+  f.Group("coarse_to_fine", &o.coarse_to_fine);
   f.Choice(
       "normalization", &o.normalization, "mass: W x = l M x; none: W x = l x (the paper)",
       {{"mass", LaplacianNormalization::kLumpedMass}, {"none", LaplacianNormalization::kNone}});
@@ -99,6 +145,11 @@ struct Eigenbasis {
   int operations = 0;      // applications of (W - sigma B)^{-1}
   int merged = 0;          // eigenpairs recovered by check_multiplicity
   int inertia_checks = 0;  // inertia counts (LDL^T factorisations) made by check_multiplicity
+  // Coarse-to-fine only (0 otherwise): the coarse problem's size, and the largest
+  // relative residual of the returned pairs. `iterations` counts the subspace
+  // iterations on the mesh, `operations` the column solves there.
+  int coarse_size = 0;
+  double max_residual = 0;
 
   int k() const { return static_cast<int>(eigenvalues.size()); }
   // Coefficients of the columns of f (#V x m) in the first `k` basis functions (k x m).

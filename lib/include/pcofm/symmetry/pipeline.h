@@ -306,6 +306,11 @@ struct SymmetryResult {
   std::vector<StageTime> timings;
   std::vector<SolveRecord> solves;      // in the order they ran
   int num_vertices = 0, num_faces = 0;  // of the cleaned mesh the work ran on
+  // The eigenbasis the run used (basis.method): "exact" or "coarse-to-fine", the coarse
+  // problem's size and the largest relative residual of its pairs (0 for exact).
+  std::string basis_method;
+  int basis_coarse_size = 0;
+  double basis_residual = 0;
 };
 
 // The per-shape data every later stage reads: the cleaned mesh scaled to unit
