@@ -17,8 +17,8 @@ namespace pcofm {
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
-// W X for a dense X of many columns runs ~4x faster with W stored by rows (each
-// result column a gather of X's column) than by columns (a scatter of X's rows).
+// W X for a dense X of many columns: stored by rows, each result column is a
+// gather of X's column (by columns it would be a scatter of X's rows).
 using RowSpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 // The mesh graph: W's off-diagonal pattern, one list of neighbours per vertex.
@@ -113,28 +113,53 @@ SpMat SmoothedProlongation(const SpMat& W, const std::vector<int>& label, int m)
   return P;
 }
 
-// Rayleigh-Ritz on span(X) (B-normalised columns first): X <- X Y with
-// (X^T W X) Y = (X^T B X) Y diag(theta); *WX = W X for the new X.
-bool RayleighRitz(const RowSpMat& W, const Eigen::VectorXd& b, Eigen::MatrixXd* X,
-                  Eigen::MatrixXd* WX, Eigen::VectorXd* theta) {
-  const Eigen::VectorXd norms = (b.asDiagonal() * X->cwiseAbs2()).colwise().sum().cwiseSqrt();
+// Column chunks of the n x p iterate, a fixed size so that nothing depends on the
+// thread count, small so that the temporaries stay small (n x kChunk each).
+constexpr int kChunk = 32;
+
+// Rayleigh-Ritz in the scaled coordinates z = D x (D = B^1/2, Wt = D^-1 W D^-1):
+// Z <- Z Y with (Z^T Wt Z) Y = (Z^T Z) Y diag(theta), after normalising Z's columns.
+// In place, with temporaries of n x kChunk (and row blocks of Z Y).
+bool RayleighRitz(const RowSpMat& Wt, Eigen::MatrixXd* Z, Eigen::VectorXd* theta) {
+  const Eigen::Index n = Z->rows(), p = Z->cols();
+  const Eigen::VectorXd norms = Z->colwise().norm();
   if (!(norms.array() > 0).all() || !norms.allFinite()) return false;
-  *X = *X * norms.cwiseInverse().asDiagonal();
-  WX->noalias() = W * *X;
-  Eigen::MatrixXd G = X->transpose() * (b.asDiagonal() * *X);
-  Eigen::MatrixXd H = X->transpose() * *WX;
+  *Z = *Z * norms.cwiseInverse().asDiagonal();
+  Eigen::MatrixXd G(p, p), H(p, p), T;
+  G.noalias() = Z->transpose() * *Z;
+  for (Eigen::Index c = 0; c < p; c += kChunk) {
+    const Eigen::Index cols = std::min<Eigen::Index>(kChunk, p - c);
+    T.noalias() = Wt * Z->middleCols(c, cols);
+    H.middleCols(c, cols).noalias() = Z->transpose() * T;
+  }
   G = 0.5 * (G + G.transpose()).eval();
   H = 0.5 * (H + H.transpose()).eval();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(H, G);
   if (ges.info() != Eigen::Success) return false;
   const Eigen::MatrixXd& Y = ges.eigenvectors();
-  Eigen::MatrixXd tmp;
-  tmp.noalias() = *X * Y;
-  X->swap(tmp);
-  tmp.noalias() = *WX * Y;
-  WX->swap(tmp);
+  constexpr Eigen::Index kRows = 4096;
+  for (Eigen::Index r = 0; r < n; r += kRows) {
+    const Eigen::Index rows = std::min(kRows, n - r);
+    T.noalias() = Z->middleRows(r, rows) * Y;
+    Z->middleRows(r, rows) = T;
+  }
   *theta = ges.eigenvalues();
-  return X->allFinite() && theta->allFinite();
+  return Z->allFinite() && theta->allFinite();
+}
+
+// Largest relative residual ||Wt z_i - theta_i z_i|| / (theta_i - sigma), i < k.
+double LargestResidual(const RowSpMat& Wt, const Eigen::MatrixXd& Z, const Eigen::VectorXd& theta,
+                       int k, double sigma) {
+  double largest = 0;
+  Eigen::MatrixXd T;
+  for (int c = 0; c < k; c += kChunk) {
+    const int cols = std::min(kChunk, k - c);
+    T.noalias() = Wt * Z.middleCols(c, cols);
+    T -= Z.middleCols(c, cols) * theta.segment(c, cols).asDiagonal();
+    for (int j = 0; j < cols; ++j)
+      largest = std::max(largest, T.col(j).norm() / (theta(c + j) - sigma));
+  }
+  return largest;
 }
 
 }  // namespace
@@ -184,7 +209,8 @@ Eigenbasis ComputeCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& 
     coarse.solver = ShiftInvertSolver::kSimplicialLDLT;
   const Eigenbasis coarse_basis = internal::ComputeExactEigenbasis(Wc, bc, coarse);
 
-  // 3. Prolong, then block inverse iteration and Rayleigh-Ritz on the mesh.
+  // 3. Prolong, then block inverse iteration and Rayleigh-Ritz on the mesh, in the
+  // scaled coordinates z = D x (B-inner products become Euclidean ones).
   SpMat B(n, n);
   B.reserve(Eigen::VectorXi::Constant(n, 1));
   for (int i = 0; i < n; ++i) B.insert(i, i) = b(i);
@@ -194,37 +220,30 @@ Eigenbasis ComputeCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& 
   // solves, tests/bench/shift_invert_bench.cpp), whatever options.solver says.
   const internal::SparseCholesky chol(SpMat(W - sigma * B),
                                       internal::CholeskyBackend::kCholmodSupernodal, "eigenbasis");
+  const Eigen::VectorXd d = b.cwiseSqrt(), d_inv = d.cwiseInverse();
+  const RowSpMat Wt = d_inv.asDiagonal() * W * d_inv.asDiagonal();
 
   Eigenbasis out;
   out.weights = b;
   out.sigma = sigma;
   out.coarse_size = m;
-  const RowSpMat W_rows = W;
-  Eigen::MatrixXd X = P * coarse_basis.eigenvectors;
-  Eigen::MatrixXd WX;
+  Eigen::MatrixXd Z = d.asDiagonal() * (P * coarse_basis.eigenvectors);
   Eigen::VectorXd theta;
-  // Columns per solve task: fixed, so that the result does not depend on the threads.
-  constexpr int kBlock = 64;
-  const int blocks = (p + kBlock - 1) / kBlock;
+  const int chunks = (p + kChunk - 1) / kChunk;
   for (int it = 0; it < c.max_iterations; ++it) {
-    const Eigen::MatrixXd BX = b.asDiagonal() * X;
-    ParallelFor(blocks, [&](int j) {
-      const int first = j * kBlock, cols = std::min(kBlock, p - first);
-      X.middleCols(first, cols) = chol.Solve(BX.middleCols(first, cols));
+    // z <- D (W - sigma B)^-1 D z: x <- (W - sigma B)^-1 B x in the scaled coordinates.
+    ParallelFor(chunks, [&](int j) {
+      const int first = j * kChunk, cols = std::min(kChunk, p - first);
+      const Eigen::MatrixXd rhs = d.asDiagonal() * Z.middleCols(first, cols);
+      Z.middleCols(first, cols) = d.asDiagonal() * chol.Solve(rhs);
     });
     out.operations += p;
     out.iterations = it + 1;
-    if (!RayleighRitz(W_rows, b, &X, &WX, &theta)) {
+    if (!RayleighRitz(Wt, &Z, &theta)) {
       VLOG(1) << "coarse-to-fine: the Rayleigh-Ritz step failed; the exact solver runs instead";
       return internal::ComputeExactEigenbasis(W, mass, options);
     }
-    // Relative residuals of the first k pairs, in the B^-1 norm.
-    const Eigen::MatrixXd R =
-        WX.leftCols(k) - b.asDiagonal() * X.leftCols(k) * theta.head(k).asDiagonal();
-    const Eigen::VectorXd res = (b.cwiseInverse().asDiagonal() * R.cwiseAbs2()).colwise().sum();
-    out.max_residual = 0;
-    for (int i = 0; i < k; ++i)
-      out.max_residual = std::max(out.max_residual, std::sqrt(res(i)) / (theta(i) - sigma));
+    out.max_residual = LargestResidual(Wt, Z, theta, k, sigma);
     VLOG(1) << "coarse-to-fine iteration " << it + 1 << ": max relative residual "
             << out.max_residual;
     if (out.max_residual <= c.tolerance) break;
@@ -233,7 +252,7 @@ Eigenbasis ComputeCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& 
     VLOG(1) << "coarse-to-fine: residual " << out.max_residual << " after " << out.iterations
             << " iterations (the limit), above the tolerance " << c.tolerance;
   out.eigenvalues = theta.head(k);
-  out.eigenvectors = X.leftCols(k);
+  out.eigenvectors = d_inv.asDiagonal() * Z.leftCols(k);
   if (!out.eigenvalues.allFinite() || !out.eigenvectors.allFinite())
     throw Error("eigenbasis", "coarse-to-fine: invalid values");
   internal::CanonicalizeEigenbasis(&out);
