@@ -288,6 +288,27 @@ def confidence_tables(runs, w):
     w("")
 
 
+def basis_note(runs):
+    """Which eigenbasis the default method's runs used (bench records it per method
+    since the coarse-to-fine basis exists; runs without the record predate it)."""
+    counts = {}
+    for res in runs:
+        for s in res["shapes"]:
+            m = s["methods"].get("ours")
+            if m is None or m.get("failed"):
+                continue
+            b = m.get("basis", {}).get("method", "unrecorded")
+            counts[b] = counts.get(b, 0) + 1
+    if set(counts) == {"unrecorded"}:
+        return ("Eigenbasis: these runs predate the coarse-to-fine basis (docs/geometry.md), "
+                "so every shape used the exact one (`basis.method=exact`). Today's default, "
+                "`auto`, uses the coarse-to-fine basis from 20,000 vertices on; "
+                "docs/geometry.md compares the two on the same shapes (TOSCA U 96.71% -> "
+                "96.55%, TOSCA Kim 96.96% -> 97.00%, SCAPE unchanged).\n")
+    parts = ", ".join(f"{b} on {n}" for b, n in sorted(counts.items()))
+    return f"Eigenbasis of the default method's runs: {parts} shapes (docs/geometry.md).\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -321,6 +342,7 @@ def main():
       "conversion; `-novote` skips the electors' vote. All methods of a run share each "
       "shape's eigenbasis and descriptors. (The paper's Table 1 uses lambda = 1; pcofm's "
       "runs use lambda = 0.1 everywhere.)\n")
+    w(basis_note([r for r in (tu, tk, sk) if r]))
 
     w("## Table 1: LS, IR and the orthonormal map on U (TOSCA without gorilla)\n")
     m1 = [m for m in ("ls", "ir", "paper", "ours") if m in tu["methods"]]
