@@ -87,7 +87,7 @@ std::vector<int> Aggregate(const Graph& g, int r, int* count) {
     }
   }
   *count = static_cast<int>(seeds.size());
-  return label;  // the graph is connected (one component after cleaning): all labelled
+  return label;  // every component holds a seed, so every vertex is labelled
 }
 
 // P = (I - omega D^-1 W) P0 for the aggregates' indicator P0.
