@@ -167,6 +167,13 @@ double LargestResidual(const RowSpMat& Wt, const Eigen::MatrixXd& Z, const Eigen
 Eigenbasis ComputeCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
                                          const EigenbasisOptions& options) {
   internal::CheckEigenbasisInput(W, mass, options);
+  return internal::ComputeCheckedCoarseToFineEigenbasis(W, mass, options);
+}
+
+namespace internal {
+
+Eigenbasis ComputeCheckedCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
+                                                const EigenbasisOptions& options) {
   const CoarseToFineOptions& c = options.coarse_to_fine;
   if (!(c.ratio >= 2)) throw Error("coarse_to_fine.ratio", "must be at least 2");
   if (!(c.tolerance > 0 && c.tolerance < 1))
@@ -261,4 +268,5 @@ Eigenbasis ComputeCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& 
   return out;
 }
 
+}  // namespace internal
 }  // namespace pcofm

@@ -20,7 +20,6 @@
 #include "geometry/sparse_cholesky.h"
 #include "mesh/mesh_checks.h"
 #include "pcofm/error.h"
-#include "pcofm/geometry/coarse_to_fine_eigenbasis.h"
 #include "pcofm/geometry/laplacian.h"
 
 namespace pcofm {
@@ -285,7 +284,7 @@ Eigenbasis ComputeEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
   const bool approximate =
       options.method == EigenbasisMethod::kCoarseToFine ||
       (options.method == EigenbasisMethod::kAuto && W.rows() >= options.approximate_above);
-  if (approximate) return ComputeCoarseToFineEigenbasis(W, mass, options);
+  if (approximate) return internal::ComputeCheckedCoarseToFineEigenbasis(W, mass, options);
   return internal::ComputeExactEigenbasis(W, mass, options);
 }
 

@@ -19,6 +19,11 @@ double EigenbasisShift(const Eigen::VectorXd& weights, const EigenbasisOptions& 
 Eigenbasis ComputeExactEigenbasis(const Eigen::SparseMatrix<double>& W, const Eigen::VectorXd& mass,
                                   const EigenbasisOptions& options);
 
+// The coarse-to-fine basis (coarse_to_fine_eigenbasis.h); the input is checked already.
+Eigenbasis ComputeCheckedCoarseToFineEigenbasis(const Eigen::SparseMatrix<double>& W,
+                                                const Eigen::VectorXd& mass,
+                                                const EigenbasisOptions& options);
+
 // Ascending order; each eigenvector's entry of largest magnitude made positive
 // (ties within a relative 1e-6: the lowest index), as eigenbasis.h describes.
 void CanonicalizeEigenbasis(Eigenbasis* basis);
