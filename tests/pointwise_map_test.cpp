@@ -58,6 +58,39 @@ TEST(NearestRows, EveryMethodIsExact) {
   }
 }
 
+// Brute force filters with single-precision products and decides in double: points
+// closer to each other than float can tell apart (1e-9 at norm ~10, far below float's
+// resolution of ~1e-6 there) are still ranked exactly, and exact ties go to the smaller
+// index.
+TEST(NearestRows, BruteForceRanksNearTiesInDouble) {
+  std::mt19937 rng(21);
+  const int d = 60;
+  const Eigen::MatrixXd base = 10.0 * Gaussian(300, d, rng);
+  Eigen::MatrixXd P(900, d);
+  P.topRows(300) = base;
+  P.middleRows(300, 300) = base + 1e-9 * Gaussian(300, d, rng);  // near twins
+  P.bottomRows(300) = base;                                      // exact twins
+  // Queries near each base point, displaced a little towards or away from its twin.
+  Eigen::MatrixXd Q = base + 1e-3 * Gaussian(300, d, rng);
+  for (Eigen::Index i = 0; i < 300; i += 2)
+    Q.row(i) = base.row(i) + 1e-7 * (P.row(300 + i) - base.row(i)).normalized();
+  const std::vector<int> expected = BruteForceNearest(P, Q);  // ties: first index
+  for (int threads : {1, 2}) {
+    Eigen::VectorXd dist;
+    const auto got = NearestRows(P, Q, Method(NearestNeighborMethod::kBruteForce, threads), &dist);
+    ASSERT_EQ(got.size(), expected.size());
+    int twins_won = 0;
+    for (size_t q = 0; q < got.size(); ++q) {
+      const double want = (P.row(expected[q]) - Q.row(q)).squaredNorm();
+      const double have = (P.row(got[q]) - Q.row(q)).squaredNorm();
+      EXPECT_EQ(got[q], expected[q]) << "query " << q << ": " << have << " vs " << want;
+      EXPECT_LT(got[q], 600) << "an exact twin beat its first copy";
+      twins_won += got[q] >= 300 ? 1 : 0;
+    }
+    EXPECT_GT(twins_won, 100);  // the near twins are often the nearest: ranked, not guessed
+  }
+}
+
 TEST(NearestRows, RejectsBadShapes) {
   EXPECT_THROW(NearestRows(Eigen::MatrixXd(0, 3), Eigen::MatrixXd::Zero(2, 3)), Error);
   EXPECT_THROW(NearestRows(Eigen::MatrixXd::Zero(4, 3), Eigen::MatrixXd::Zero(2, 2)), Error);

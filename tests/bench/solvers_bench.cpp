@@ -4,6 +4,7 @@
 //   build/bin/solvers_bench --benchmark_filter=Lbfgs|WenYin     (k = 100, q = 300)
 //   build/bin/solvers_bench --benchmark_filter=TrustRegion      (time vs k)
 //   build/bin/solvers_bench --benchmark_filter=Pointwise        (52,565 x 100)
+//   build/bin/solvers_bench --benchmark_filter=SampledZoomOut   (Algorithm 1's refinement)
 //
 // The instance is synthetic and needs no data: a near-diagonal orthogonal C* with
 // det = -1 (a reflection's functional map: +-1 on the diagonal, slightly rotated),
@@ -25,6 +26,7 @@
 #include <Eigen/QR>
 
 #include "pcofm/fmap/solvers.h"
+#include "pcofm/fmap/zoomout.h"
 
 namespace {
 
@@ -215,6 +217,27 @@ BENCHMARK(BM_PointwiseReranked)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK(BM_PointwiseBruteForce)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The pipeline's refinement of C2 (SampledZoomOut with the detector's defaults: 2000
+// samples, from the leading 10 x 10 block to k = 100 in steps of 5), on the sphere's
+// basis; the argument is the thread count.
+void BM_SampledZoomOut(benchmark::State& state) {
+  const SphereBasis& s = Sphere();
+  Eigenbasis basis;
+  basis.eigenvectors = s.Phi;
+  basis.eigenvalues = Eigen::VectorXd::LinSpaced(s.Phi.cols(), 0.0, 1.0);
+  SampledZoomOutOptions o;
+  o.num_samples = 2000;
+  o.step = 5;
+  o.num_threads = static_cast<int>(state.range(0));
+  Eigen::MatrixXd C;
+  for (auto _ : state) {
+    C = SampledZoomOut(s.C.topLeftCorner(10, 10), basis, 100, o);
+    benchmark::DoNotOptimize(C.data());
+  }
+  state.counters["distance_to_truth"] = (C - s.C).norm();
+}
+BENCHMARK(BM_SampledZoomOut)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 #include "pcofm/fmap/pointwise_map.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -56,11 +57,17 @@ inline double SquaredDistance(const double* a, const double* b, int d, double bo
   return s;
 }
 
-int NumThreads(const PointwiseMapOptions& options, Eigen::Index work) {
+// Threads for `queries` searches among `points` points of dimension `dim`: one per
+// ~2000 kd-tree queries, or per ~2e7 multiply-adds of brute force (about 1 ms).
+int NumThreads(const PointwiseMapOptions& options, Eigen::Index queries, Eigen::Index points,
+               Eigen::Index dim) {
   int n = options.num_threads > 0 ? options.num_threads : DefaultThreads();
   n = std::max(1, n);
-  // Not worth a thread for fewer than ~2000 queries.
-  return static_cast<int>(std::min<Eigen::Index>(n, std::max<Eigen::Index>(1, work / 2000)));
+  const double work = options.method == NearestNeighborMethod::kBruteForce
+                          ? static_cast<double>(queries) * static_cast<double>(points) *
+                                static_cast<double>(dim) / 2e7
+                          : static_cast<double>(queries) / 2000.0;
+  return static_cast<int>(std::clamp<double>(std::floor(work), 1.0, n));
 }
 
 class NearestSearch {
@@ -68,7 +75,9 @@ class NearestSearch {
   NearestSearch(const RowMatrix& points, const PointwiseMapOptions& options)
       : points_(points), options_(options), d_(static_cast<int>(points.cols())) {
     if (options.method == NearestNeighborMethod::kBruteForce) {
-      sq_norms_ = points_.rowwise().squaredNorm();
+      points_f_ = points_.cast<float>();
+      sq_norms_f_ = points_f_.rowwise().squaredNorm();
+      max_norm_ = points_.rows() > 0 ? points_.rowwise().norm().maxCoeff() : 0.0;
       return;
     }
     tree_dims_ = d_;
@@ -103,7 +112,7 @@ class NearestSearch {
     const Eigen::Index m = queries.rows();
     index->assign(static_cast<size_t>(m), -1);
     dist->resize(m);
-    const int threads = NumThreads(options_, m);
+    const int threads = NumThreads(options_, m, points_.rows(), d_);
     if (options_.method == NearestNeighborMethod::kBruteForce) {
       ParallelRanges(m, threads, [&](long long b, long long e) {
         BruteForce(queries, static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(e), index,
@@ -174,21 +183,56 @@ class NearestSearch {
     return best_i;
   }
 
+  // Single-precision products filter, double precision decides. In float,
+  // v(p) = ||p||^2 - 2 p.q is within `margin` of its exact value for every p
+  // (rounding of the inputs and of a length-d sum: |error| <= (d + 4) u_f
+  // (||p||^2 + 2 ||p|| ||q||), doubled for safety); so every point whose float value
+  // exceeds the smallest by more than 2 margin is farther than the float minimiser,
+  // and the survivors (usually one or two) are ranked by their exact squared distance.
+  // The answer is brute force's in double: the nearest point, ties to the smaller
+  // index. Twice the throughput of the double products.
   void BruteForce(const RowMatrix& queries, Eigen::Index begin, Eigen::Index end,
                   std::vector<int>* index, Eigen::VectorXd* dist) const {
     constexpr Eigen::Index kBlock = 256;
-    Eigen::MatrixXd D;
+    constexpr double kUnitRoundoff = 0.5 * std::numeric_limits<float>::epsilon();
+    const double inf = std::numeric_limits<double>::infinity();
+    Eigen::MatrixXf D;
+    Eigen::MatrixXf Qf;
     for (Eigen::Index b = begin; b < end; b += kBlock) {
       const Eigen::Index rows = std::min(kBlock, end - b);
-      // D(p, q) = ||p||^2 - 2 p.q  (+ ||q||^2, the same for every p)
-      D.noalias() = points_ * queries.middleRows(b, rows).transpose();
+      Qf = queries.middleRows(b, rows).cast<float>().transpose();
+      D.resize(points_f_.rows(), rows);  // v(p, q) = ||p||^2 - 2 p.q, in one product
+      D.colwise() = sq_norms_f_;
+      D.noalias() -= 2.0F * (points_f_ * Qf);
+      const Eigen::Index n = D.rows();
       for (Eigen::Index q = 0; q < rows; ++q) {
-        Eigen::Index best = 0;
-        (sq_norms_ - 2.0 * D.col(q)).minCoeff(&best);
         const double* qp = queries.row(b + q).data();
+        const double qn = queries.row(b + q).norm();
+        const auto v = D.col(q);
+        const float lowest = v.minCoeff();
+        const double margin =
+            2.0 * (d_ + 4) * kUnitRoundoff * (max_norm_ * max_norm_ + 2.0 * max_norm_ * qn);
+        // Rounded up: no value within the cut in exact arithmetic is lost.
+        const float cut = std::nextafter(static_cast<float>(lowest + 2.0 * margin),
+                                         std::numeric_limits<float>::infinity());
+        Eigen::Index best = -1;
+        double best_d2 = inf;
+        // Chunks whose (vectorised) minimum is above the cut hold no survivor.
+        constexpr Eigen::Index kChunk = 64;
+        for (Eigen::Index c = 0; c < n; c += kChunk) {
+          const Eigen::Index len = std::min(kChunk, n - c);
+          if (v.segment(c, len).minCoeff() > cut) continue;
+          for (Eigen::Index p = c; p < c + len; ++p) {
+            if (v(p) > cut) continue;
+            const double d2 = SquaredDistance(qp, points_.row(p).data(), d_, inf);
+            if (d2 < best_d2) {
+              best_d2 = d2;
+              best = p;
+            }
+          }
+        }
         (*index)[b + q] = static_cast<int>(best);
-        (*dist)(b + q) = std::sqrt(SquaredDistance(qp, points_.row(best).data(), d_,
-                                                   std::numeric_limits<double>::infinity()));
+        (*dist)(b + q) = std::sqrt(best_d2);
       }
     }
   }
@@ -197,7 +241,9 @@ class NearestSearch {
   PointwiseMapOptions options_;
   int d_;
   int tree_dims_ = 0;
-  Eigen::VectorXd sq_norms_;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> points_f_;  // brute force
+  Eigen::VectorXf sq_norms_f_;
+  double max_norm_ = 0.0;
   RowAdaptor adaptor_;
   std::unique_ptr<KdTree> tree_;
   std::vector<int> order_;    // row i of points_ is input row order_[i]

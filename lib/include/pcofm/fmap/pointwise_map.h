@@ -24,7 +24,11 @@
 // T itself; for a bijection, the inverse permutation.
 //
 // Nearest-neighbour methods (all exact; they differ only in speed):
-//   kBruteForce      blocked ||q||^2 + ||p||^2 - 2 q.p with matrix products;
+//   kBruteForce      blocked ||p||^2 - 2 q.p with single-precision matrix products
+//                    as a filter (every point within the products' rounding bound of
+//                    the smallest value survives), the survivors ranked by their
+//                    exact double distance: brute force's answer in double at twice
+//                    its throughput; threads from ~2e7 multiply-adds on;
 //   kKdTree          nanoflann kd-tree on all k dimensions, the points stored in the
 //                    tree's leaf order;
 //   kKdTreeReranked  the points rotated to their principal axes (distances are
