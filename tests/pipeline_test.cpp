@@ -1,6 +1,8 @@
 // Algorithm 1 stage by stage, and end to end, on mirror-built shapes whose
 // symmetry is known exactly (pcofm/tools/shapes.h), bent near-isometrically.
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <cmath>
@@ -330,6 +332,49 @@ TEST(OrientationOperator, AnticommutesWithTheReflectionsMap) {
   for (int v = 0; v < n; ++v) odd(v) = f.shape.mesh.V(p.cleaned.new_to_old[v], 0);
   const Eigen::MatrixXd Oodd = OrientationOperator(p.V, p.F, odd, p.basis, k);
   EXPECT_LT((C * Oodd - Oodd * C).norm(), 0.2 * (C * Oodd + Oodd * C).norm());
+}
+
+// The batch (U^T W_f per function, orientation.h) against the operator assembled
+// vertex by vertex: phi^T K phi with (K g)(v) = sum over faces at v of
+// A / 3 <n x grad f, grad g>; every thread count gives the same matrices.
+TEST(OrientationOperator, BatchEqualsTheAssembledOperator) {
+  const Fixture& f = Animal();
+  const PreparedShape& p = f.prepared;
+  const int k = 30;
+  std::vector<Eigen::VectorXd> fs = {p.agd.agd, p.hks.col(2), p.wks.col(40)};
+  std::vector<Eigen::MatrixXd> reference;
+  for (const Eigen::VectorXd& fn : fs) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (Eigen::Index fi = 0; fi < p.F.rows(); ++fi) {
+      const int a[3] = {p.F(fi, 0), p.F(fi, 1), p.F(fi, 2)};
+      const Eigen::Vector3d p0 = p.V.row(a[0]), p1 = p.V.row(a[1]), p2 = p.V.row(a[2]);
+      const Eigen::Vector3d N = (p1 - p0).cross(p2 - p0);
+      const Eigen::Vector3d nrm = N.normalized();
+      const Eigen::Vector3d e[3] = {p2 - p1, p0 - p2, p1 - p0};
+      Eigen::Vector3d g[3];
+      for (int c = 0; c < 3; ++c) g[c] = nrm.cross(e[c]) / N.norm();
+      const Eigen::Vector3d w = nrm.cross(fn(a[0]) * g[0] + fn(a[1]) * g[1] + fn(a[2]) * g[2]);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) t.emplace_back(a[r], a[c], N.norm() / 6.0 * w.dot(g[c]));
+    }
+    Eigen::SparseMatrix<double> K(p.V.rows(), p.V.rows());
+    K.setFromTriplets(t.begin(), t.end());
+    const Eigen::MatrixXd phi = p.basis.eigenvectors.leftCols(k);
+    reference.push_back(phi.transpose() * (K * phi));
+  }
+  for (int threads : {1, 2}) {
+    const auto got = OrientationOperators(p.V, p.F, fs, p.basis, k, false, threads);
+    ASSERT_EQ(got.size(), fs.size());
+    for (size_t i = 0; i < fs.size(); ++i) {
+      ASSERT_EQ(got[i].rows(), k);
+      EXPECT_LT((got[i] - reference[i]).norm(), 1e-10 * reference[i].norm()) << i;
+      EXPECT_NEAR(OrientationOperator(p.V, p.F, fs[i], p.basis, k).norm(), 1.0, 1e-12);
+      EXPECT_LT(
+          (OrientationOperator(p.V, p.F, fs[i], p.basis, k) * reference[i].norm() - reference[i])
+              .norm(),
+          1e-10 * reference[i].norm());
+    }
+  }
 }
 
 TEST(SampledZoomOut, UpsamplesATruncatedTrueMap) {

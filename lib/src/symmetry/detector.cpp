@@ -61,9 +61,10 @@ std::vector<Eigen::MatrixXd> OrientationOperators(const PreparedShape& ctx,
     fs.push_back(ctx.wks.col(
         std::min<Eigen::Index>(ctx.wks.cols() - 1, static_cast<Eigen::Index>(q * ctx.wks.cols()))));
   }
-  for (const auto& f : fs) {
+  for (const Eigen::MatrixXd& block :
+       OrientationOperators(ctx.V, ctx.F, fs, ctx.basis, ko, true, o.num_threads)) {
     Eigen::MatrixXd O = Eigen::MatrixXd::Zero(k, k);
-    O.topLeftCorner(ko, ko) = OrientationOperator(ctx.V, ctx.F, f, ctx.basis, ko);
+    O.topLeftCorner(ko, ko) = block;
     ops.push_back(std::move(O));
   }
   return ops;
