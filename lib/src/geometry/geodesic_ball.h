@@ -20,6 +20,7 @@ class BallSearch {
   BallSearch(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 
   int num_vertices() const { return graph_.num_vertices(); }
+  const EdgeGraph& graph() const { return graph_; }
 
   // Vertices with path distance < radius from any of `sources`, with their
   // distances, in order of increasing distance. Reuses internal scratch space,

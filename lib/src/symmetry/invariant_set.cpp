@@ -27,8 +27,9 @@ InvariantSet ExtractInvariantSet(const Eigen::MatrixXd& V, const Eigen::MatrixXi
   int next = static_cast<int>(first);
   for (int s = 0; s < count; ++s) {
     out.samples.push_back(next);
-    for (const auto& [v, d] : graph.Ball(next, std::numeric_limits<double>::infinity()))
-      nearest[v] = std::min(nearest[v], d);
+    // nearest = min(nearest, distance from next), by a Dijkstra that expands only the
+    // vertices whose distance drops.
+    internal::DijkstraLowerBound(graph.graph(), next, nearest.data());
     next = static_cast<int>(std::max_element(nearest.begin(), nearest.end()) - nearest.begin());
     if (nearest[next] == 0) break;  // fewer distinct vertices than samples
   }
