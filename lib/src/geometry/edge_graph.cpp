@@ -7,23 +7,35 @@
 namespace pcofm::internal {
 
 EdgeGraph BuildEdgeAdjacency(int n, const Eigen::MatrixXi& F) {
-  std::vector<std::pair<int, int>> pairs;
-  pairs.reserve(static_cast<size_t>(F.rows()) * 6);
+  // Both directions of every face edge bucketed by their first vertex (counting
+  // sort), then each vertex's short list sorted and de-duplicated.
+  std::vector<int> start(static_cast<size_t>(n) + 1, 0);
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     for (int c = 0; c < 3; ++c) {
       const int a = F(t, c), b = F(t, (c + 1) % 3);
       if (a == b) continue;
-      pairs.emplace_back(a, b);
-      pairs.emplace_back(b, a);
+      ++start[static_cast<size_t>(a) + 1];
+      ++start[static_cast<size_t>(b) + 1];
     }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<int> raw(static_cast<size_t>(start[n]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(t, c), b = F(t, (c + 1) % 3);
+      if (a == b) continue;
+      raw[fill[a]++] = b;
+      raw[fill[b]++] = a;
+    }
   EdgeGraph g;
   g.offset.assign(static_cast<size_t>(n) + 1, 0);
-  g.nbr.resize(pairs.size());
-  for (const auto& p : pairs) ++g.offset[static_cast<size_t>(p.first) + 1];
-  for (int v = 0; v < n; ++v) g.offset[v + 1] += g.offset[v];
-  for (size_t e = 0; e < pairs.size(); ++e) g.nbr[e] = pairs[e].second;
+  g.nbr.reserve(raw.size() / 2 + 16);
+  for (int v = 0; v < n; ++v) {
+    auto begin = raw.begin() + start[v], end = raw.begin() + start[v + 1];
+    std::sort(begin, end);
+    g.nbr.insert(g.nbr.end(), begin, std::unique(begin, end));
+    g.offset[v + 1] = static_cast<int>(g.nbr.size());
+  }
   return g;
 }
 
