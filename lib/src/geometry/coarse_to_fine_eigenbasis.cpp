@@ -20,6 +20,7 @@ using SpMat = Eigen::SparseMatrix<double>;
 // W X for a dense X of many columns: stored by rows, each result column is a
 // gather of X's column (by columns it would be a scatter of X's rows).
 using RowSpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // The mesh graph: W's off-diagonal pattern, one list of neighbours per vertex.
 struct Graph {
@@ -127,10 +128,14 @@ bool RayleighRitz(const RowSpMat& Wt, Eigen::MatrixXd* Z, Eigen::VectorXd* theta
   *Z = *Z * norms.cwiseInverse().asDiagonal();
   Eigen::MatrixXd G(p, p), H(p, p), T;
   G.noalias() = Z->transpose() * *Z;
+  // Sparse times dense with both row-major: each nonzero adds a scaled row of the
+  // block (vectorised), instead of one scalar dot product per column.
+  RowMatrix Zc, WZ;
   for (Eigen::Index c = 0; c < p; c += kChunk) {
     const Eigen::Index cols = std::min<Eigen::Index>(kChunk, p - c);
-    T.noalias() = Wt * Z->middleCols(c, cols);
-    H.middleCols(c, cols).noalias() = Z->transpose() * T;
+    Zc = Z->middleCols(c, cols);
+    WZ.noalias() = Wt * Zc;
+    H.middleCols(c, cols).noalias() = Z->transpose() * WZ;
   }
   G = 0.5 * (G + G.transpose()).eval();
   H = 0.5 * (H + H.transpose()).eval();
@@ -151,11 +156,12 @@ bool RayleighRitz(const RowSpMat& Wt, Eigen::MatrixXd* Z, Eigen::VectorXd* theta
 double LargestResidual(const RowSpMat& Wt, const Eigen::MatrixXd& Z, const Eigen::VectorXd& theta,
                        int k, double sigma) {
   double largest = 0;
-  Eigen::MatrixXd T;
+  RowMatrix Zc, T;
   for (int c = 0; c < k; c += kChunk) {
     const int cols = std::min(kChunk, k - c);
-    T.noalias() = Wt * Z.middleCols(c, cols);
-    T -= Z.middleCols(c, cols) * theta.segment(c, cols).asDiagonal();
+    Zc = Z.middleCols(c, cols);
+    T.noalias() = Wt * Zc;
+    T -= Zc * theta.segment(c, cols).asDiagonal();
     for (int j = 0; j < cols; ++j)
       largest = std::max(largest, T.col(j).norm() / (theta(c + j) - sigma));
   }
@@ -234,7 +240,19 @@ Eigenbasis ComputeCheckedCoarseToFineEigenbasis(const SpMat& W, const Eigen::Vec
   out.weights = b;
   out.sigma = sigma;
   out.coarse_size = m;
-  Eigen::MatrixXd Z = d.asDiagonal() * (P * coarse_basis.eigenvectors);
+  // Z = D P Xc, by row blocks of the row-major P (vectorised rows, small temporaries).
+  Eigen::MatrixXd Z(n, p);
+  {
+    const RowSpMat Pr = P;
+    const RowMatrix Xc = coarse_basis.eigenvectors;
+    RowMatrix block;
+    constexpr int kRows = 4096;
+    for (int r = 0; r < n; r += kRows) {
+      const int rows = std::min(kRows, n - r);
+      block.noalias() = Pr.middleRows(r, rows) * Xc;
+      Z.middleRows(r, rows) = d.segment(r, rows).asDiagonal() * block;
+    }
+  }
   Eigen::VectorXd theta;
   const int chunks = (p + kChunk - 1) / kChunk;
   for (int it = 0; it < c.max_iterations; ++it) {
