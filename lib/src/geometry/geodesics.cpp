@@ -245,12 +245,13 @@ HeatGeodesics::HeatGeodesics(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   Eigen::SparseMatrix<double> Mdiag(I.n, I.n);
   Mdiag.reserve(Eigen::VectorXi::Constant(I.n, 1));
   for (int v = 0; v < I.n; ++v) Mdiag.insert(v, v) = mass(v);
-  I.heat = std::make_unique<internal::SparseCholesky>(Eigen::SparseMatrix<double>(Mdiag + t * W),
-                                                      internal::CholeskyBackend::kCholmodSupernodal,
-                                                      "heat geodesics");
-  I.poisson = std::make_unique<internal::SparseCholesky>(
-      Eigen::SparseMatrix<double>(W + (1e-6 / total_area) * Mdiag),
-      internal::CholeskyBackend::kCholmodSupernodal, "heat geodesics");
+  // Both systems have W's pattern (its diagonal included): one symbolic analysis.
+  auto factors = internal::SparseCholesky::SamePattern(
+      {Eigen::SparseMatrix<double>(Mdiag + t * W),
+       Eigen::SparseMatrix<double>(W + (1e-6 / total_area) * Mdiag)},
+      "heat geodesics");
+  I.heat = std::move(factors[0]);
+  I.poisson = std::move(factors[1]);
 }
 
 HeatGeodesics::~HeatGeodesics() = default;

@@ -3,6 +3,7 @@
 #include <cholmod.h>
 
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cstring>
 
 #include "pcofm/error.h"
@@ -22,6 +23,30 @@ struct CholmodCommon {
   ~CholmodCommon() { cholmod_finish(&c); }
 };
 
+Eigen::SparseMatrix<double> LowerTriangle(const Eigen::SparseMatrix<double>& A) {
+  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  return lower;
+}
+
+// CHOLMOD's view of a compressed lower triangle (no copy).
+cholmod_sparse View(const Eigen::SparseMatrix<double>& lower) {
+  cholmod_sparse S;
+  std::memset(&S, 0, sizeof(S));
+  S.nrow = S.ncol = static_cast<size_t>(lower.rows());
+  S.nzmax = static_cast<size_t>(lower.nonZeros());
+  S.p = const_cast<int*>(lower.outerIndexPtr());
+  S.i = const_cast<int*>(lower.innerIndexPtr());
+  S.x = const_cast<double*>(lower.valuePtr());
+  S.stype = -1;  // lower triangle stored
+  S.itype = CHOLMOD_INT;
+  S.xtype = CHOLMOD_REAL;
+  S.dtype = CHOLMOD_DOUBLE;
+  S.sorted = 1;
+  S.packed = 1;
+  return S;
+}
+
 }  // namespace
 
 struct SparseCholesky::Impl {
@@ -31,6 +56,11 @@ struct SparseCholesky::Impl {
   // Eigen
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
 
+  void Factorize(cholmod_sparse* S, CholmodCommon* common, const std::string& subject) {
+    cholmod_factorize(S, factor, &common->c);
+    if (common->c.status != CHOLMOD_OK || factor->minor < factor->n)
+      throw Error(subject, "matrix is not positive definite");
+  }
   ~Impl() {
     if (factor != nullptr) {
       CholmodCommon common;
@@ -51,28 +81,54 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& A, CholeskyBac
       throw Error(subject, "matrix is not positive definite");
     return;
   }
-  Eigen::SparseMatrix<double> lower = A.triangularView<Eigen::Lower>();
-  lower.makeCompressed();
-  cholmod_sparse S;
-  std::memset(&S, 0, sizeof(S));
-  S.nrow = S.ncol = static_cast<size_t>(lower.rows());
-  S.nzmax = static_cast<size_t>(lower.nonZeros());
-  S.p = lower.outerIndexPtr();
-  S.i = lower.innerIndexPtr();
-  S.x = lower.valuePtr();
-  S.stype = -1;  // lower triangle stored
-  S.itype = CHOLMOD_INT;
-  S.xtype = CHOLMOD_REAL;
-  S.dtype = CHOLMOD_DOUBLE;
-  S.sorted = 1;
-  S.packed = 1;
+  const Eigen::SparseMatrix<double> lower = LowerTriangle(A);
+  cholmod_sparse S = View(lower);
   CholmodCommon common;
   common.c.supernodal = CHOLMOD_SUPERNODAL;
   impl_->factor = cholmod_analyze(&S, &common.c);
   if (impl_->factor == nullptr) throw Error(subject, "cholmod analysis failed");
-  cholmod_factorize(&S, impl_->factor, &common.c);
-  if (common.c.status != CHOLMOD_OK || impl_->factor->minor < impl_->factor->n)
-    throw Error(subject, "matrix is not positive definite");
+  impl_->Factorize(&S, &common, subject);
+}
+
+SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+
+std::vector<std::unique_ptr<SparseCholesky>> SparseCholesky::SamePattern(
+    const std::vector<Eigen::SparseMatrix<double>>& As, const std::string& subject) {
+  std::vector<std::unique_ptr<SparseCholesky>> out;
+  if (As.empty()) return out;
+  std::vector<Eigen::SparseMatrix<double>> lower;
+  for (const auto& A : As) lower.push_back(LowerTriangle(A));
+  for (const auto& L : lower)
+    if (L.rows() != lower[0].rows() || L.nonZeros() != lower[0].nonZeros() ||
+        !std::equal(L.outerIndexPtr(), L.outerIndexPtr() + L.outerSize() + 1,
+                    lower[0].outerIndexPtr()) ||
+        !std::equal(L.innerIndexPtr(), L.innerIndexPtr() + L.nonZeros(), lower[0].innerIndexPtr()))
+      throw Error(subject, "SamePattern: the matrices' patterns differ");
+  CholmodCommon common;
+  common.c.supernodal = CHOLMOD_SUPERNODAL;
+  cholmod_sparse S0 = View(lower[0]);
+  cholmod_factor* symbolic = cholmod_analyze(&S0, &common.c);
+  if (symbolic == nullptr) throw Error(subject, "cholmod analysis failed");
+  for (size_t i = 0; i < As.size(); ++i) {
+    std::unique_ptr<SparseCholesky> f(new SparseCholesky());
+    f->impl_->backend = CholeskyBackend::kCholmodSupernodal;
+    f->n_ = static_cast<int>(As[i].rows());
+    f->impl_->factor = i + 1 < As.size() ? cholmod_copy_factor(symbolic, &common.c) : symbolic;
+    if (f->impl_->factor == nullptr) {
+      cholmod_free_factor(&symbolic, &common.c);
+      throw Error(subject, "cholmod: out of memory");
+    }
+    if (i + 1 == As.size()) symbolic = nullptr;  // owned by the last factor now
+    cholmod_sparse S = View(lower[i]);
+    try {
+      f->impl_->Factorize(&S, &common, subject);
+    } catch (...) {
+      if (symbolic != nullptr) cholmod_free_factor(&symbolic, &common.c);
+      throw;
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
 }
 
 SparseCholesky::~SparseCholesky() = default;

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -19,6 +20,11 @@ class SparseCholesky {
   // lower triangle is read). \throw pcofm::Error(subject, "...not positive definite")
   SparseCholesky(const Eigen::SparseMatrix<double>& A, CholeskyBackend backend,
                  const std::string& subject);
+  // CHOLMOD factorisations of matrices with one pattern (lower triangles equal as
+  // stored), analysed once. \throw pcofm::Error(subject, ...) if the patterns differ or
+  // a matrix is not positive definite.
+  static std::vector<std::unique_ptr<SparseCholesky>> SamePattern(
+      const std::vector<Eigen::SparseMatrix<double>>& As, const std::string& subject);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -31,6 +37,7 @@ class SparseCholesky {
   int rows() const { return n_; }
 
  private:
+  SparseCholesky();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int n_ = 0;
