@@ -117,6 +117,9 @@ SpMat SmoothedProlongation(const SpMat& W, const std::vector<int>& label, int m)
 // Column chunks of the n x p iterate, a fixed size so that nothing depends on the
 // thread count, small so that the temporaries stay small (n x kChunk each).
 constexpr int kChunk = 32;
+// Column chunks of the sparse products, copied row-major (a block and its product:
+// 2 x n x kSparseChunk, as much as one n x kChunk temporary).
+constexpr int kSparseChunk = 16;
 
 // Rayleigh-Ritz in the scaled coordinates z = D x (D = B^1/2, Wt = D^-1 W D^-1):
 // Z <- Z Y with (Z^T Wt Z) Y = (Z^T Z) Y diag(theta), after normalising Z's columns.
@@ -130,12 +133,14 @@ bool RayleighRitz(const RowSpMat& Wt, Eigen::MatrixXd* Z, Eigen::VectorXd* theta
   G.noalias() = Z->transpose() * *Z;
   // Sparse times dense with both row-major: each nonzero adds a scaled row of the
   // block (vectorised), instead of one scalar dot product per column.
-  RowMatrix Zc, WZ;
-  for (Eigen::Index c = 0; c < p; c += kChunk) {
-    const Eigen::Index cols = std::min<Eigen::Index>(kChunk, p - c);
-    Zc = Z->middleCols(c, cols);
-    WZ.noalias() = Wt * Zc;
-    H.middleCols(c, cols).noalias() = Z->transpose() * WZ;
+  {
+    RowMatrix Zc, WZ;
+    for (Eigen::Index c = 0; c < p; c += kSparseChunk) {
+      const Eigen::Index cols = std::min<Eigen::Index>(kSparseChunk, p - c);
+      Zc = Z->middleCols(c, cols);
+      WZ.noalias() = Wt * Zc;
+      H.middleCols(c, cols).noalias() = Z->transpose() * WZ;
+    }
   }
   G = 0.5 * (G + G.transpose()).eval();
   H = 0.5 * (H + H.transpose()).eval();
@@ -157,8 +162,8 @@ double LargestResidual(const RowSpMat& Wt, const Eigen::MatrixXd& Z, const Eigen
                        int k, double sigma) {
   double largest = 0;
   RowMatrix Zc, T;
-  for (int c = 0; c < k; c += kChunk) {
-    const int cols = std::min(kChunk, k - c);
+  for (int c = 0; c < k; c += kSparseChunk) {
+    const int cols = std::min(kSparseChunk, k - c);
     Zc = Z.middleCols(c, cols);
     T.noalias() = Wt * Zc;
     T -= Zc * theta.segment(c, cols).asDiagonal();

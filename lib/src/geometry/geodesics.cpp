@@ -246,10 +246,10 @@ HeatGeodesics::HeatGeodesics(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   Mdiag.reserve(Eigen::VectorXi::Constant(I.n, 1));
   for (int v = 0; v < I.n; ++v) Mdiag.insert(v, v) = mass(v);
   // Both systems have W's pattern (its diagonal included): one symbolic analysis.
-  auto factors = internal::SparseCholesky::SamePattern(
-      {Eigen::SparseMatrix<double>(Mdiag + t * W),
-       Eigen::SparseMatrix<double>(W + (1e-6 / total_area) * Mdiag)},
-      "heat geodesics");
+  std::vector<Eigen::SparseMatrix<double>> systems;
+  systems.emplace_back(Mdiag + t * W);
+  systems.emplace_back(W + (1e-6 / total_area) * Mdiag);
+  auto factors = internal::SparseCholesky::SamePattern(std::move(systems), "heat geodesics");
   I.heat = std::move(factors[0]);
   I.poisson = std::move(factors[1]);
 }

@@ -93,11 +93,11 @@ SparseCholesky::SparseCholesky(const Eigen::SparseMatrix<double>& A, CholeskyBac
 SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
 
 std::vector<std::unique_ptr<SparseCholesky>> SparseCholesky::SamePattern(
-    const std::vector<Eigen::SparseMatrix<double>>& As, const std::string& subject) {
+    std::vector<Eigen::SparseMatrix<double>> As, const std::string& subject) {
   std::vector<std::unique_ptr<SparseCholesky>> out;
   if (As.empty()) return out;
-  std::vector<Eigen::SparseMatrix<double>> lower;
-  for (const auto& A : As) lower.push_back(LowerTriangle(A));
+  for (auto& A : As) A = LowerTriangle(A);  // in place: no second copy held
+  const std::vector<Eigen::SparseMatrix<double>>& lower = As;
   for (const auto& L : lower)
     if (L.rows() != lower[0].rows() || L.nonZeros() != lower[0].nonZeros() ||
         !std::equal(L.outerIndexPtr(), L.outerIndexPtr() + L.outerSize() + 1,

@@ -21,10 +21,10 @@ class SparseCholesky {
   SparseCholesky(const Eigen::SparseMatrix<double>& A, CholeskyBackend backend,
                  const std::string& subject);
   // CHOLMOD factorisations of matrices with one pattern (lower triangles equal as
-  // stored), analysed once. \throw pcofm::Error(subject, ...) if the patterns differ or
-  // a matrix is not positive definite.
+  // stored), analysed once. As is taken by value: move it in. \throw pcofm::Error(subject, ...) if
+  // the patterns differ or a matrix is not positive definite.
   static std::vector<std::unique_ptr<SparseCholesky>> SamePattern(
-      const std::vector<Eigen::SparseMatrix<double>>& As, const std::string& subject);
+      std::vector<Eigen::SparseMatrix<double>> As, const std::string& subject);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
