@@ -20,13 +20,21 @@ std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
   so.candidates = options.candidates;
   so.num_threads = options.num_threads;
   const internal::SpectralSearch search(basis.eigenvectors.leftCols(k), F, so);
-  const internal::RowMatrix Q = search.points() * C.transpose();
+  const internal::RowMatrix& Phi = search.points();
+  const Eigen::MatrixXd Ct = C.transpose();
   std::vector<int> T(n, -1);
   auto run = [&](const std::vector<int>& sources, const std::vector<int>& targets) {
     if (sources.empty() || targets.empty()) return;
-    internal::RowMatrix q(static_cast<Eigen::Index>(sources.size()), k);
-    for (size_t i = 0; i < sources.size(); ++i)
-      q.row(static_cast<Eigen::Index>(i)) = Q.row(sources[i]);
+    // The queries (Phi C^T)(sources, :), by blocks of gathered rows: no #V x k copy.
+    const Eigen::Index m = static_cast<Eigen::Index>(sources.size());
+    internal::RowMatrix q(m, k), block;
+    constexpr Eigen::Index kRows = 2048;
+    for (Eigen::Index b = 0; b < m; b += kRows) {
+      const Eigen::Index rows = std::min(kRows, m - b);
+      block.resize(rows, k);
+      for (Eigen::Index i = 0; i < rows; ++i) block.row(i) = Phi.row(sources[b + i]);
+      q.middleRows(b, rows).noalias() = block * Ct;
+    }
     const std::vector<int> r = search.Nearest(q, targets);
     for (size_t i = 0; i < sources.size(); ++i) T[sources[i]] = r[i];
   };

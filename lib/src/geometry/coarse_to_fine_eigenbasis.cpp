@@ -262,10 +262,13 @@ Eigenbasis ComputeCheckedCoarseToFineEigenbasis(const SpMat& W, const Eigen::Vec
   const int chunks = (p + kChunk - 1) / kChunk;
   for (int it = 0; it < c.max_iterations; ++it) {
     // z <- D (W - sigma B)^-1 D z: x <- (W - sigma B)^-1 B x in the scaled coordinates.
+    // In place: a chunk of Z is contiguous (column-major), so the solve needs no copy.
     ParallelFor(chunks, [&](int j) {
       const int first = j * kChunk, cols = std::min(kChunk, p - first);
-      const Eigen::MatrixXd rhs = d.asDiagonal() * Z.middleCols(first, cols);
-      Z.middleCols(first, cols) = d.asDiagonal() * chol.Solve(rhs);
+      auto block = Z.middleCols(first, cols);
+      block = d.asDiagonal() * block;
+      chol.SolveInPlace(block.data(), cols);
+      block = d.asDiagonal() * block;
     });
     out.operations += p;
     out.iterations = it + 1;
@@ -282,7 +285,10 @@ Eigenbasis ComputeCheckedCoarseToFineEigenbasis(const SpMat& W, const Eigen::Vec
     VLOG(1) << "coarse-to-fine: residual " << out.max_residual << " after " << out.iterations
             << " iterations (the limit), above the tolerance " << c.tolerance;
   out.eigenvalues = theta.head(k);
-  out.eigenvectors = d_inv.asDiagonal() * Z.leftCols(k);
+  // In place (no second n x k array): scale the first k columns, drop the others.
+  Z.leftCols(k) = d_inv.asDiagonal() * Z.leftCols(k);
+  out.eigenvectors = std::move(Z);
+  out.eigenvectors.conservativeResize(n, k);
   if (!out.eigenvalues.allFinite() || !out.eigenvectors.allFinite())
     throw Error("eigenbasis", "coarse-to-fine: invalid values");
   internal::CanonicalizeEigenbasis(&out);

@@ -154,6 +154,29 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& B) const {
   return X;
 }
 
+void SparseCholesky::SolveInPlace(double* B, int m) const {
+  if (m <= 0) return;
+  Eigen::Map<Eigen::MatrixXd> Bm(B, n_, m);
+  if (impl_->backend == CholeskyBackend::kEigenSimplicialLDLT) {
+    Bm = impl_->ldlt.solve(Bm).eval();
+    return;
+  }
+  CholmodCommon common;
+  cholmod_dense b;
+  std::memset(&b, 0, sizeof(b));
+  b.nrow = static_cast<size_t>(n_);
+  b.ncol = static_cast<size_t>(m);
+  b.nzmax = b.nrow * b.ncol;
+  b.d = b.nrow;
+  b.x = B;
+  b.xtype = CHOLMOD_REAL;
+  b.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* x = cholmod_solve(CHOLMOD_A, impl_->factor, &b, &common.c);
+  if (x == nullptr) throw Error("cholmod", "solve failed (out of memory?)");
+  std::memcpy(B, x->x, sizeof(double) * b.nzmax);
+  cholmod_free_dense(&x, &common.c);
+}
+
 void SparseCholesky::Solve(const double* b, double* x) const {
   Eigen::Map<const Eigen::VectorXd> bv(b, n_);
   Eigen::Map<Eigen::VectorXd> xv(x, n_);

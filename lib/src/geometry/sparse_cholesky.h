@@ -33,6 +33,9 @@ class SparseCholesky {
   // column's result is independent of the other columns of B.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& B) const;
   void Solve(const double* b, double* x) const;  // one column, n entries
+  // B <- A^{-1} B in place for a contiguous block (n x m, column stride n), without
+  // the copy of B that Solve(B) makes. Safe to call from several threads at once.
+  void SolveInPlace(double* B, int m) const;
 
   int rows() const { return n_; }
 

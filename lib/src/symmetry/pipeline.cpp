@@ -12,6 +12,10 @@
 #include <tuple>
 #include <unordered_map>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "pcofm/error.h"
 #include "pcofm/fmap/convert_map.h"
 #include "pcofm/fmap/functional_map.h"
@@ -120,6 +124,13 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
       o.num_threads > 1 ? 2 : 1);
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
+#if defined(__GLIBC__)
+  // The tasks' temporaries are freed by now, but glibc keeps much of them in its
+  // arenas (the dynamic mmap threshold sends blocks of several MB to the heap): hand
+  // them back, or they count towards the peak of every later stage (michael0: peak
+  // RSS 385 -> 350 MB; a few ms).
+  malloc_trim(0);
+#endif
   for (const auto& task_times : times)
     for (const StageTime& st : task_times) clock.Add(st.name, st.seconds);
   ctx.max_geodesic_distance = ctx.agd.max_geodesic_distance;
