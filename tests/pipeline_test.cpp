@@ -177,6 +177,26 @@ TEST(DetectSymmetry, BentHumanoidAbove95Percent) {
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
 }
 
+// solve_k: C1 and C2 on the leading block of Eq. 6, then ZoomOut to the basis size.
+// The solves are that size, converged, and the map is as right as the full solve's.
+TEST(DetectSymmetry, SolvesOnTheLeadingBlockWithSolveK) {
+  const Fixture& f = Animal();
+  DetectOptions o = SmallOptions();
+  o.solve_k = 30;
+  const SymmetryResult r = DetectSymmetry(f.prepared, o);
+  ASSERT_EQ(r.solves.size(), 2u);
+  for (const SolveRecord& s : r.solves) {
+    EXPECT_EQ(s.result.C.rows(), 30) << s.name;
+    EXPECT_TRUE(s.result.converged) << s.name;
+  }
+  EXPECT_EQ(r.C1.rows(), 30);
+  EXPECT_EQ(r.C2.rows(), f.prepared.basis.k());  // grown by ZoomOut
+  EXPECT_TRUE(r.reliable);
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
+  o.solve_k = 1000;  // larger than the basis: the full problem
+  EXPECT_EQ(DetectSymmetry(f.prepared, o).solves.front().result.C.rows(), f.prepared.basis.k());
+}
+
 // Eight arms (shapes.h): the invariant set holds the eight tips and the mantle, and
 // the map is right everywhere.
 TEST(DetectSymmetry, BentOctopusAbove95Percent) {

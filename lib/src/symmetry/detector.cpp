@@ -241,10 +241,19 @@ FunctionalMapProblem SymmetryDetector::MakeProblem(const InitialConstraints& c,
                                    shared_->orientation, voted ? &voted->columns : nullptr);
 }
 
+namespace {
+// C1 and C2's problem: Eq. 6, on the leading solve_k block when that is smaller.
+FunctionalMapProblem SolveProblem(FunctionalMapProblem p, const DetectOptions& o) {
+  if (o.solve_k > 0 && o.solve_k < p.k()) return p.Truncated(std::max(2, o.solve_k));
+  return p;
+}
+}  // namespace
+
 SolveRecord SymmetryDetector::OptimizeC1(const InitialConstraints& c) const {
   SolveRecord record;
   record.name = "c1";
-  record.problem = std::make_shared<const FunctionalMapProblem>(MakeProblem(c));
+  record.problem =
+      std::make_shared<const FunctionalMapProblem>(SolveProblem(MakeProblem(c), options_));
   record.result = OptimizeMap(*record.problem, options_.solver);
   return record;
 }
@@ -301,8 +310,10 @@ SolveRecord SymmetryDetector::OptimizeC2(const InitialConstraints& c, const Vote
                                          const Eigen::MatrixXd& C1) const {
   SolveRecord record;
   record.name = "c2";
-  record.problem = std::make_shared<const FunctionalMapProblem>(MakeProblem(c, &voted));
-  record.start = C1;
+  record.problem =
+      std::make_shared<const FunctionalMapProblem>(SolveProblem(MakeProblem(c, &voted), options_));
+  const int ks = record.problem->k();
+  record.start = C1.rows() > ks ? Eigen::MatrixXd(C1.topLeftCorner(ks, ks)) : C1;
   record.result = OptimizeMap(*record.problem, options_.solver, C1);
   return record;
 }

@@ -109,6 +109,10 @@ struct DetectOptions {
 
   int num_hypotheses = 1;  // 1 = the paper's single union of ambiguous maps
   int hypothesis_k = 30;   // basis size used to score the hypotheses
+  // Beyond the paper: C1 and C2 (steps 1.4 and 2.3) solved on the leading solve_k block
+  // of Eq. 6 (FunctionalMapProblem::Truncated); 0 = basis.k, the paper. ZoomOut grows
+  // the map to basis.k afterwards either way.
+  int solve_k = 0;
   bool use_fallback = true;
   int min_pairs = 1;  // fewer pairs than this: fallback path
   bool refine_zoomout = true;
@@ -195,6 +199,7 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Int("num_hypotheses", &o.num_hypotheses, "invariant-set involutions tried (1: the paper)",
         Bounds::AtLeast(1));
   f.Int("hypothesis_k", &o.hypothesis_k, "basis size used to score hypotheses", Bounds::AtLeast(2));
+  f.Int("solve_k", &o.solve_k, "C1 and C2 on this leading block (0: basis.k)", Bounds::AtLeast(0));
   f.Bool("use_fallback", &o.use_fallback, "sign-pattern start when no pair is found");
   f.Int("min_pairs", &o.min_pairs, "fewer symmetric pairs: fallback", Bounds::AtLeast(0));
   f.Bool("refine_zoomout", &o.refine_zoomout, "ZoomOut refinement of C2");
