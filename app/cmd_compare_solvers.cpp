@@ -65,7 +65,8 @@ and grows it to k by ZoomOut): the numbers are comparable.
 
 options:
   --instance NAME    c1 (default) or c2, for a mesh INPUT
-  --k N              number of eigenfunctions (default 100), for a mesh INPUT
+  --k N              number of eigenfunctions (default 100), for a mesh INPUT;
+                     the instance is N x N (detect's solve_k does not apply)
   --solvers LIST     comma-separated subset, e.g. riemannian-trust-region,wen-yin
                      (default: all seven)
   --report FILE      JSON {"input", "instance", "k", "start_seconds",
@@ -191,8 +192,10 @@ int RunCompareSolvers(const std::vector<std::string>& args) {
     start = std::move(loaded.start);
     description = "problem directory";
   } else {
-    // Only the stages up to the instance are needed.
+    // Only the stages up to the instance are needed; the instance is basis.k = --k
+    // square (solve_k, which makes the pipeline's solves smaller, does not apply).
     options.refine_zoomout = false;
+    options.solve_k = 0;
     if (instance == "c1") options.use_voting = false;
     const Mesh mesh = LoadMesh(path);
     if (!quiet) {

@@ -36,6 +36,7 @@ Mesh SmallAnimal() {
 TEST(BuildSymmetryProblem, ReproducesThePipelinesC1) {
   DetectOptions o;
   o.basis.k = 30;
+  o.solve_k = 24;  // the leading block, as the pipeline solves it
   o.agd.num_sources = 60;
   o.use_voting = false;
   o.refine_zoomout = false;
@@ -44,7 +45,7 @@ TEST(BuildSymmetryProblem, ReproducesThePipelinesC1) {
   ASSERT_EQ(r.path, "pairs");
   ASSERT_FALSE(r.regions.empty());
   const FunctionalMapProblem problem = BuildSymmetryProblem(shape, r.regions, o);
-  EXPECT_EQ(problem.k(), 30);
+  EXPECT_EQ(problem.k(), 24);
   EXPECT_TRUE(problem.HasTerm("descriptors"));
   EXPECT_TRUE(problem.HasTerm("regions"));
   EXPECT_TRUE(problem.HasTerm("laplacian"));

@@ -19,6 +19,8 @@ TEST(DetectOptions, DefaultsAreThePapers) {
   EXPECT_EQ(o.invariant_set.num_samples, 24);  // a cap (the paper's 9 in Paper())
   EXPECT_EQ(DetectOptions::Paper().invariant_set.num_samples, 9);
   EXPECT_DOUBLE_EQ(o.compete_below, 0.95);  // beyond the paper (0 in Paper())
+  EXPECT_EQ(o.solve_k, 50);                 // beyond the paper (0 = basis.k in Paper())
+  EXPECT_EQ(DetectOptions::Paper().solve_k, 0);
   EXPECT_DOUBLE_EQ(o.invariant_set.radius_factor, 0.2);
   EXPECT_EQ(o.sdf_threshold.clusters, 4);
   EXPECT_DOUBLE_EQ(o.voting.asym_factor, 0.07);
@@ -181,10 +183,11 @@ TEST(DetectOptions, PaperDiffersFromTheDefaultOnlyWhereThePaperDoes) {
   for (const auto& info : ListDetectOptions())
     if (GetDetectOption(paper, info.name) != GetDetectOption(ours, info.name))
       different.insert(info.name);
-  const std::set<std::string> expected = {
-      "pairs.selection",    "pairs.pair_wks_threshold",  "refine_zoomout",
-      "restrict_to_parts",  "retry_unreliable",          "separate_parts.enabled",
-      "orientation_weight", "invariant_set.num_samples", "compete_below"};
+  const std::set<std::string> expected = {"pairs.selection",    "pairs.pair_wks_threshold",
+                                          "refine_zoomout",     "restrict_to_parts",
+                                          "retry_unreliable",   "separate_parts.enabled",
+                                          "orientation_weight", "invariant_set.num_samples",
+                                          "compete_below",      "solve_k"};
   EXPECT_EQ(different, expected);
   EXPECT_EQ(paper.pairs.selection, PairSelection::kUnionOfAmbiguous);
   EXPECT_EQ(paper.basis.k, 100);

@@ -408,9 +408,11 @@ MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
 FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& ctx,
                                           const std::vector<RegionPair>& regions,
                                           const DetectOptions& o) {
-  return internal::SymmetryProblem(ctx, o, internal::DescriptorColumns(ctx),
-                                   RegionalConstraints(ctx.basis, regions, o.num_strips),
-                                   internal::OrientationOperators(ctx, o), nullptr);
+  return SolveProblem(
+      internal::SymmetryProblem(ctx, o, internal::DescriptorColumns(ctx),
+                                RegionalConstraints(ctx.basis, regions, o.num_strips),
+                                internal::OrientationOperators(ctx, o), nullptr),
+      o);
 }
 
 }  // namespace pcofm

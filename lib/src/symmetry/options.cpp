@@ -374,6 +374,7 @@ DetectOptions DetectOptions::Paper() {
   o.orientation_weight = 0;
   o.invariant_set.num_samples = 9;
   o.compete_below = 0;
+  o.solve_k = 0;
   return o;
 }
 

@@ -110,9 +110,10 @@ struct DetectOptions {
   int num_hypotheses = 1;  // 1 = the paper's single union of ambiguous maps
   int hypothesis_k = 30;   // basis size used to score the hypotheses
   // Beyond the paper: C1 and C2 (steps 1.4 and 2.3) solved on the leading solve_k block
-  // of Eq. 6 (FunctionalMapProblem::Truncated); 0 = basis.k, the paper. ZoomOut grows
-  // the map to basis.k afterwards either way.
-  int solve_k = 0;
+  // of Eq. 6 (FunctionalMapProblem::Truncated); 0 = basis.k, the paper (Paper()).
+  // ZoomOut grows C2's leading block to basis.k afterwards either way. 50 solves ~6x
+  // faster than 100 at the same benchmark rates (docs/pipeline.md, "Costs").
+  int solve_k = 50;
   bool use_fallback = true;
   int min_pairs = 1;  // fewer pairs than this: fallback path
   bool refine_zoomout = true;
@@ -257,10 +258,10 @@ struct FoundSymmetry {
 };
 
 struct SymmetryResult {
-  std::vector<int> vertex_map;         // #V (input numbering): T[v]
-  Eigen::MatrixXd C1, C2;              // k x k (C2 after refinement if enabled)
-  InvariantSet invariant_set;          // vertex ids in the input numbering
-  SymmetricPairs pairs;                // P1 (input numbering)
+  std::vector<int> vertex_map;  // #V (input numbering): T[v]
+  Eigen::MatrixXd C1, C2;       // C1: min(solve_k, k) square; C2: k x k after ZoomOut (else as C1)
+  InvariantSet invariant_set;   // vertex ids in the input numbering
+  SymmetricPairs pairs;         // P1 (input numbering)
   std::vector<ElectorGroup> electors;  // P_V (input numbering)
   std::vector<VotedPair> voted_pairs;  // P2 (input numbering)
   // The reliable parts of step 1.3, in the prepared shape's numbering: they are
@@ -358,7 +359,8 @@ SymmetryResult DetectSymmetry(const PreparedShape& shape, const DetectOptions& o
 // the regional columns of `regions` cut into num_strips strips (region_weight; none
 // if `regions` is empty, as on the fallback path), the Laplacian commutativity with
 // the eigenvalues divided by the largest one (lambda) and, if orientation_weight > 0,
-// the orientation-reversing terms. `regions` are in the prepared shape's numbering,
+// the orientation-reversing terms, on the leading solve_k block (solve_k < basis.k).
+// `regions` are in the prepared shape's numbering,
 // e.g. SymmetryResult::regions of a run on `shape`; then
 // OptimizeMap(BuildSymmetryProblem(shape, result.regions, options), solver) with
 // solver = options.solver, solver.basis = &shape.basis, reproduces result.C1 (single
