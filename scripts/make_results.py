@@ -304,7 +304,10 @@ def basis_note(runs):
                 "so every shape used the exact one (`basis.method=exact`). Today's default, "
                 "`auto`, uses the coarse-to-fine basis from 20,000 vertices on; "
                 "docs/geometry.md compares the two on the same shapes (TOSCA U 96.71% -> "
-                "96.55%, TOSCA Kim 96.96% -> 97.00%, SCAPE unchanged).\n")
+                "96.55%, TOSCA Kim 96.96% -> 97.00%, SCAPE unchanged). They also predate "
+                "`solve_k` = 50 (since December 21 C1 and C2 are solved on Eq. 6's leading "
+                "50 x 50 block; docs/pipeline.md, section 1.4, has the two side by side: "
+                "TOSCA U 96.57% -> 96.49%, TOSCA Kim 97.00% -> 96.85%, SCAPE 93.27% both).\n")
     parts = ", ".join(f"{b} on {n}" for b, n in sorted(counts.items()))
     return f"Eigenbasis of the default method's runs: {parts} shapes (docs/geometry.md).\n"
 
