@@ -225,7 +225,7 @@ class NearestSearch {
           for (Eigen::Index p = c; p < c + len; ++p) {
             if (v(p) > cut) continue;
             const double d2 = SquaredDistance(qp, points_.row(p).data(), d_, inf);
-            if (d2 < best_d2) {
+            if (d2 < best_d2 || best < 0) {  // (an overflowing distance still gives a point)
               best_d2 = d2;
               best = p;
             }
