@@ -87,34 +87,43 @@ double CotOpposite(double a, double b, double c) {
 
 }  // namespace
 
+namespace {
+
+// twin[h] for the halfedges h = 3t + c of F (from F(t, c+1) to F(t, c+2)).
+std::vector<int> HalfedgeTwins(const Eigen::MatrixXi& F, int num_vertices) {
+  const int nf = static_cast<int>(F.rows());
+  // twin[h]: the halfedge b -> a of the same edge when the edge has exactly two
+  // halfedges (a -> b and b -> a: manifold, consistently oriented); otherwise -1.
+  // Outgoing halfedges per vertex in CSR form; each lookup scans one vertex's fan.
+  std::vector<int> twin(3 * static_cast<size_t>(nf), -1);
+  const int n = num_vertices;
+  auto from = [&](int h) { return F(h / 3, (h % 3 + 1) % 3); };
+  auto to = [&](int h) { return F(h / 3, (h % 3 + 2) % 3); };
+  std::vector<int> offset(static_cast<size_t>(n) + 1, 0), out(3 * static_cast<size_t>(nf));
+  for (int h = 0; h < 3 * nf; ++h) ++offset[static_cast<size_t>(from(h)) + 1];
+  for (int v = 0; v < n; ++v) offset[v + 1] += offset[v];
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
+  for (int h = 0; h < 3 * nf; ++h) out[fill[from(h)]++] = h;  // increasing h per vertex
+  for (int h = 0; h < 3 * nf; ++h) {
+    const int a = from(h), b = to(h);
+    if (a == b) continue;
+    int same = 0, reverse = 0, first_reverse = -1;
+    for (int e = offset[a]; e < offset[a + 1]; ++e) same += to(out[e]) == b ? 1 : 0;
+    for (int e = offset[b]; e < offset[b + 1]; ++e)
+      if (to(out[e]) == a && reverse++ == 0) first_reverse = out[e];
+    if (same + reverse == 2) twin[h] = first_reverse;
+  }
+  return twin;
+}
+
+}  // namespace
+
 int IntrinsicDelaunayFlips(EdgeLengthTriangulation* T) {
   const int nf = static_cast<int>(T->F.rows());
   auto& F = T->F;
   auto& L = T->L;
   // Halfedge h = 3t + c runs from F(t, c+1) to F(t, c+2), opposite corner c.
-  // twin[h]: the halfedge b -> a of the same edge when the edge has exactly two
-  // halfedges (a -> b and b -> a: manifold, consistently oriented); otherwise -1.
-  // Outgoing halfedges per vertex in CSR form; each lookup scans one vertex's fan.
-  std::vector<int> twin(3 * static_cast<size_t>(nf), -1);
-  {
-    const int n = T->num_vertices;
-    auto from = [&](int h) { return F(h / 3, (h % 3 + 1) % 3); };
-    auto to = [&](int h) { return F(h / 3, (h % 3 + 2) % 3); };
-    std::vector<int> offset(static_cast<size_t>(n) + 1, 0), out(3 * static_cast<size_t>(nf));
-    for (int h = 0; h < 3 * nf; ++h) ++offset[static_cast<size_t>(from(h)) + 1];
-    for (int v = 0; v < n; ++v) offset[v + 1] += offset[v];
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (int h = 0; h < 3 * nf; ++h) out[fill[from(h)]++] = h;  // increasing h per vertex
-    for (int h = 0; h < 3 * nf; ++h) {
-      const int a = from(h), b = to(h);
-      if (a == b) continue;
-      int same = 0, reverse = 0, first_reverse = -1;
-      for (int e = offset[a]; e < offset[a + 1]; ++e) same += to(out[e]) == b ? 1 : 0;
-      for (int e = offset[b]; e < offset[b + 1]; ++e)
-        if (to(out[e]) == a && reverse++ == 0) first_reverse = out[e];
-      if (same + reverse == 2) twin[h] = first_reverse;
-    }
-  }
+  std::vector<int> twin = HalfedgeTwins(F, T->num_vertices);
   auto len = [&](int h) { return L(h / 3, h % 3); };
   auto not_delaunay = [&](int h) {
     const int g = twin[h];
