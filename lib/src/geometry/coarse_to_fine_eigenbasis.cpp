@@ -173,6 +173,38 @@ double LargestResidual(const RowSpMat& Wt, const Eigen::MatrixXd& Z, const Eigen
   return largest;
 }
 
+// Z = D P Xc, by row blocks of the row-major P (vectorised rows, small temporaries).
+Eigen::MatrixXd ScaledProlongation(const SpMat& P, const Eigen::MatrixXd& coarse,
+                                   const Eigen::VectorXd& d) {
+  const int n = static_cast<int>(P.rows());
+  Eigen::MatrixXd Z(n, coarse.cols());
+  const RowSpMat Pr = P;
+  const RowMatrix Xc = coarse;
+  RowMatrix block;
+  constexpr int kRows = 4096;
+  for (int r = 0; r < n; r += kRows) {
+    const int rows = std::min(kRows, n - r);
+    block.noalias() = Pr.middleRows(r, rows) * Xc;
+    Z.middleRows(r, rows) = d.segment(r, rows).asDiagonal() * block;
+  }
+  return Z;
+}
+
+// z <- D (W - sigma B)^-1 D z for every column (x <- (W - sigma B)^-1 B x in the scaled
+// coordinates), in place: a chunk of Z is contiguous (column-major), so the solve needs
+// no copy.
+void InverseIteration(const internal::SparseCholesky& chol, const Eigen::VectorXd& d,
+                      Eigen::MatrixXd* Z) {
+  const int p = static_cast<int>(Z->cols());
+  ParallelFor((p + kChunk - 1) / kChunk, [&](int j) {
+    const int first = j * kChunk, cols = std::min(kChunk, p - first);
+    auto block = Z->middleCols(first, cols);
+    block = d.asDiagonal() * block;
+    chol.SolveInPlace(block.data(), cols);
+    block = d.asDiagonal() * block;
+  });
+}
+
 }  // namespace
 
 Eigenbasis ComputeCoarseToFineEigenbasis(const SpMat& W, const Eigen::VectorXd& mass,
@@ -245,31 +277,10 @@ Eigenbasis ComputeCheckedCoarseToFineEigenbasis(const SpMat& W, const Eigen::Vec
   out.weights = b;
   out.sigma = sigma;
   out.coarse_size = m;
-  // Z = D P Xc, by row blocks of the row-major P (vectorised rows, small temporaries).
-  Eigen::MatrixXd Z(n, p);
-  {
-    const RowSpMat Pr = P;
-    const RowMatrix Xc = coarse_basis.eigenvectors;
-    RowMatrix block;
-    constexpr int kRows = 4096;
-    for (int r = 0; r < n; r += kRows) {
-      const int rows = std::min(kRows, n - r);
-      block.noalias() = Pr.middleRows(r, rows) * Xc;
-      Z.middleRows(r, rows) = d.segment(r, rows).asDiagonal() * block;
-    }
-  }
+  Eigen::MatrixXd Z = ScaledProlongation(P, coarse_basis.eigenvectors, d);
   Eigen::VectorXd theta;
-  const int chunks = (p + kChunk - 1) / kChunk;
   for (int it = 0; it < c.max_iterations; ++it) {
-    // z <- D (W - sigma B)^-1 D z: x <- (W - sigma B)^-1 B x in the scaled coordinates.
-    // In place: a chunk of Z is contiguous (column-major), so the solve needs no copy.
-    ParallelFor(chunks, [&](int j) {
-      const int first = j * kChunk, cols = std::min(kChunk, p - first);
-      auto block = Z.middleCols(first, cols);
-      block = d.asDiagonal() * block;
-      chol.SolveInPlace(block.data(), cols);
-      block = d.asDiagonal() * block;
-    });
+    InverseIteration(chol, d, &Z);
     out.operations += p;
     out.iterations = it + 1;
     if (!RayleighRitz(Wt, &Z, &theta)) {
