@@ -112,7 +112,8 @@ struct DetectOptions {
   // Beyond the paper: C1 and C2 (steps 1.4 and 2.3) solved on the leading solve_k block
   // of Eq. 6 (FunctionalMapProblem::Truncated); 0 = basis.k, the paper (Paper()).
   // ZoomOut grows C2's leading block to basis.k afterwards either way. 50 solves ~6x
-  // faster than 100 at the same benchmark rates (docs/pipeline.md, "Costs").
+  // faster than 100, with benchmark rates within 0.15 points of it (docs/pipeline.md,
+  // section 1.4).
   int solve_k = 50;
   bool use_fallback = true;
   int min_pairs = 1;  // fewer pairs than this: fallback path
@@ -259,9 +260,11 @@ struct FoundSymmetry {
 
 struct SymmetryResult {
   std::vector<int> vertex_map;  // #V (input numbering): T[v]
-  Eigen::MatrixXd C1, C2;       // C1: min(solve_k, k) square; C2: k x k after ZoomOut (else as C1)
-  InvariantSet invariant_set;   // vertex ids in the input numbering
-  SymmetricPairs pairs;         // P1 (input numbering)
+  // C1: min(solve_k, k) square on the "pairs" path (the fallback start on "fallback");
+  // C2: k x k after ZoomOut (without it, C1's size).
+  Eigen::MatrixXd C1, C2;
+  InvariantSet invariant_set;          // vertex ids in the input numbering
+  SymmetricPairs pairs;                // P1 (input numbering)
   std::vector<ElectorGroup> electors;  // P_V (input numbering)
   std::vector<VotedPair> voted_pairs;  // P2 (input numbering)
   // The reliable parts of step 1.3, in the prepared shape's numbering: they are
