@@ -12,6 +12,7 @@
 #include "pcofm/fmap/zoomout.h"
 #include "pcofm/geometry/geodesics.h"
 #include "pcofm/geometry/orientation.h"
+#include "pcofm/parallel.h"
 #include "pcofm/symmetry/options.h"
 
 namespace pcofm {
@@ -343,30 +344,45 @@ std::vector<Eigen::MatrixXd> SymmetryDetector::FallbackStarts(int count,
     int pattern;
     Eigen::MatrixXd C;
   };
-  std::vector<Candidate> best;  // the `count` lowest scores, by (score, pattern)
-  for (int pattern = 1; pattern < (1 << m); ++pattern) {
-    Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m + 1, m + 1);
-    for (int j = 0; j < m; ++j)
-      if (pattern & (1 << j)) C(j + 1, j + 1) = -1;
-    if (kmax > m + 1) {
-      // One ICP step at size m + 1, then ZoomOut to kmax - 1 on the sources.
-      ZoomOutLoopOptions lo;
-      lo.iterations_at_start = 1;
-      lo.orthogonal = true;
-      C = ZoomOutOnSample(C, phiS, Eigen::VectorXd(), kmax - 1, lo).C;
-    }
-    const std::vector<int> image = NearestRows(  // indices into S
-        phiS.leftCols(C.rows()), phiS.leftCols(C.rows()) * C.transpose());
-    std::vector<int> verts(ns);
-    for (int i = 0; i < ns; ++i) verts[i] = S[image[i]];
-    if (SourceDisplacement(ctx.agd, verts, ctx.max_geodesic_distance) < 0.05)
-      continue;  // ~ the identity
-    const double score = SourceDistortion(ctx.agd, verts, ctx.max_geodesic_distance);
-    if (!(score < std::numeric_limits<double>::infinity())) continue;
-    if (static_cast<int>(best.size()) == count && !(score < best.back().score)) continue;
-    auto at = std::upper_bound(best.begin(), best.end(), score,
+  // Every pattern is scored on its own (in parallel; each result depends only on its
+  // pattern), then the `count` lowest scores are kept, by (score, pattern).
+  const int patterns = (1 << m) - 1;  // pattern p + 1: bit j flips eigenfunction j + 1
+  std::vector<double> score(static_cast<size_t>(patterns), std::numeric_limits<double>::infinity());
+  std::vector<Eigen::MatrixXd> maps(static_cast<size_t>(patterns));
+  ParallelFor(
+      patterns,
+      [&](int p) {
+        const int pattern = p + 1;
+        Eigen::MatrixXd C = Eigen::MatrixXd::Identity(m + 1, m + 1);
+        for (int j = 0; j < m; ++j)
+          if (pattern & (1 << j)) C(j + 1, j + 1) = -1;
+        if (kmax > m + 1) {
+          // One ICP step at size m + 1, then ZoomOut to kmax - 1 on the sources.
+          ZoomOutLoopOptions lo;
+          lo.iterations_at_start = 1;
+          lo.orthogonal = true;
+          lo.search.num_threads = 1;
+          C = ZoomOutOnSample(C, phiS, Eigen::VectorXd(), kmax - 1, lo).C;
+        }
+        PointwiseMapOptions search;
+        search.num_threads = 1;
+        const std::vector<int> image = NearestRows(  // indices into S
+            phiS.leftCols(C.rows()), phiS.leftCols(C.rows()) * C.transpose(), search);
+        std::vector<int> verts(ns);
+        for (int i = 0; i < ns; ++i) verts[i] = S[image[i]];
+        if (SourceDisplacement(ctx.agd, verts, ctx.max_geodesic_distance) < 0.05)
+          return;  // ~ the identity
+        score[p] = SourceDistortion(ctx.agd, verts, ctx.max_geodesic_distance);
+        maps[p] = std::move(C);
+      },
+      options_.num_threads);
+  std::vector<Candidate> best;
+  for (int p = 0; p < patterns; ++p) {
+    if (!(score[p] < std::numeric_limits<double>::infinity())) continue;
+    if (static_cast<int>(best.size()) == count && !(score[p] < best.back().score)) continue;
+    auto at = std::upper_bound(best.begin(), best.end(), score[p],
                                [](double s, const Candidate& c) { return s < c.score; });
-    best.insert(at, Candidate{score, pattern, std::move(C)});
+    best.insert(at, Candidate{score[p], p + 1, std::move(maps[p])});
     if (static_cast<int>(best.size()) > count) best.pop_back();
   }
   const int k = ctx.basis.k();
