@@ -134,23 +134,9 @@ std::vector<std::unique_ptr<SparseCholesky>> SparseCholesky::SamePattern(
 SparseCholesky::~SparseCholesky() = default;
 
 Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& B) const {
-  if (impl_->backend == CholeskyBackend::kEigenSimplicialLDLT) return impl_->ldlt.solve(B);
-  Eigen::MatrixXd X(B.rows(), B.cols());
-  if (B.cols() == 0) return X;
-  CholmodCommon common;
-  cholmod_dense b;
-  std::memset(&b, 0, sizeof(b));
-  b.nrow = static_cast<size_t>(B.rows());
-  b.ncol = static_cast<size_t>(B.cols());
-  b.nzmax = b.nrow * b.ncol;
-  b.d = b.nrow;
-  b.x = const_cast<double*>(B.data());
-  b.xtype = CHOLMOD_REAL;
-  b.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* x = cholmod_solve(CHOLMOD_A, impl_->factor, &b, &common.c);
-  if (x == nullptr) throw Error("cholmod", "solve failed (out of memory?)");
-  std::memcpy(X.data(), x->x, sizeof(double) * b.nzmax);
-  cholmod_free_dense(&x, &common.c);
+  if (B.rows() != n_) throw Error("cholmod", "the right-hand side has the wrong row count");
+  Eigen::MatrixXd X = B;
+  SolveInPlace(X.data(), static_cast<int>(X.cols()));
   return X;
 }
 

@@ -315,7 +315,7 @@ SolveRecord SymmetryDetector::OptimizeC2(const InitialConstraints& c, const Vote
       std::make_shared<const FunctionalMapProblem>(SolveProblem(MakeProblem(c, &voted), options_));
   const int ks = record.problem->k();
   record.start = C1.rows() > ks ? Eigen::MatrixXd(C1.topLeftCorner(ks, ks)) : C1;
-  record.result = OptimizeMap(*record.problem, options_.solver, C1);
+  record.result = OptimizeMap(*record.problem, options_.solver, record.start);
   return record;
 }
 

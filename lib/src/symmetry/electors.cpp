@@ -87,13 +87,7 @@ std::vector<int> VotingCandidates(const Eigen::MatrixXd& V, const Eigen::MatrixX
   if (wks.rows() != n || static_cast<int>(excluded.size()) != n)
     throw Error("wks", "must have one row per vertex");
   const internal::BallSearch graph(V, F);
-  // One-ring adjacency from the faces.
-  std::vector<std::vector<int>> ring(n);
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      ring[F(f, c)].push_back(F(f, (c + 1) % 3));
-      ring[F(f, c)].push_back(F(f, (c + 2) % 3));
-    }
+  const internal::EdgeGraph& ring = graph.graph();  // one-ring adjacency
   const int e = static_cast<int>(wks.cols());
   const int energies = std::max(1, std::min(options.num_energies, e));
   const double radius = options.nms_radius * max_geodesic_distance;
@@ -107,11 +101,13 @@ std::vector<int> VotingCandidates(const Eigen::MatrixXd& V, const Eigen::MatrixX
     for (int v = 0; v < n; ++v) {
       if (excluded[v]) continue;
       bool is_max = true;
-      for (int u : ring[v])
+      for (int e = ring.offset[v]; e < ring.offset[v + 1]; ++e) {
+        const int u = ring.nbr[e];
         if (w(u) > w(v) || (w(u) == w(v) && u < v)) {
           is_max = false;
           break;
         }
+      }
       if (!is_max) continue;
       for (const auto& [u, d] : graph.Ball(v, radius))
         if (w(u) > w(v) || (w(u) == w(v) && u < v)) {
