@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pcofm/error.h"
+#include "pcofm/fmap/convert_map.h"
 #include "pcofm/symmetry/pipeline.h"
 #include "pcofm/tools/bend.h"
 #include "pcofm/tools/shapes.h"
@@ -98,6 +99,64 @@ TEST(SymmetryDetector, StagesOneByOneWithTheCallersPairsGiveDetectSymmetrysMap) 
     labelled += label >= 0;
   }
   EXPECT_GT(labelled, 0);
+}
+
+// ConvertMapAt is ConvertMap where it is computed (with the regions' restricted
+// searches), and the sampled verification is the full one when every face is sampled;
+// on fewer faces its bound is above the estimate and the true confidence.
+TEST(SymmetryDetector, SampledConversionAndVerificationAgreeWithTheFullOnes) {
+  const GeneratedShape g = SmallAnimal();
+  const DetectOptions o = SmallOptions();
+  const PreparedShape shape = PrepareShape(g.mesh, o);
+  const SymmetryDetector d(shape, o);
+  const SymmetricPairs P1 = d.EstablishPairs();
+  const InitialConstraints c = d.BuildConstraints(d.PairsOf(P1, d.CandidateInvolutions(P1)[0]));
+  ASSERT_FALSE(c.regions.empty());
+  const SolveRecord c1 = d.OptimizeC1(c);
+  const VotedConstraints voted = d.ElectorsVoting(d.SelectElectors(c1.result.C, c), c);
+  const Eigen::MatrixXd C2 = d.RefineZoomOut(d.OptimizeC2(c, voted, c1.result.C).result.C);
+  const std::vector<int> T = d.ConvertMap(C2, c.regions);
+  const int n = static_cast<int>(T.size());
+
+  std::vector<int> subset;
+  for (int v = 0; v < n; v += 7) subset.push_back(v);
+  for (const auto& p : c.regions) subset.push_back(p.source.vertices.front());  // in a disk
+  const std::vector<int> only = ConvertMapAt(C2, shape.basis, shape.F, c.regions, subset);
+  const std::vector<int> closed = ConvertMapAt(C2, shape.basis, shape.F, c.regions, subset, true);
+  const std::set<int> in_subset(subset.begin(), subset.end());
+  int known = 0;
+  for (int v = 0; v < n; ++v) {
+    if (in_subset.count(v)) {
+      EXPECT_EQ(only[v], T[v]) << v;
+      EXPECT_EQ(closed[v], T[v]) << v;
+      EXPECT_EQ(closed[T[v]], T[T[v]]) << v;
+    } else {
+      EXPECT_EQ(only[v], -1) << v;
+    }
+    known += closed[v] >= 0;
+  }
+  EXPECT_LE(known, 2 * static_cast<int>(in_subset.size()));
+  EXPECT_THROW(ConvertMapAt(C2, shape.basis, shape.F, c.regions, {n}), Error);
+
+  const MapVerification full = d.Verify(T);
+  const SampledVerification all = d.EstimateVerification(C2, c.regions, shape.F.rows());
+  EXPECT_DOUBLE_EQ(all.estimate.confidence, full.confidence);
+  EXPECT_DOUBLE_EQ(all.estimate.involution_rate, full.involution_rate);
+  EXPECT_DOUBLE_EQ(all.estimate.orientation_reversal, full.orientation_reversal);
+  EXPECT_DOUBLE_EQ(all.estimate.distortion, full.distortion);
+  EXPECT_GE(all.confidence_bound, all.estimate.confidence);
+  const SampledVerification few = d.EstimateVerification(C2, c.regions, 400);
+  EXPECT_NEAR(few.estimate.involution_rate, full.involution_rate, 0.1);
+  EXPECT_DOUBLE_EQ(few.estimate.distortion, full.distortion);  // exact: only the sources
+  EXPECT_GE(few.confidence_bound, few.estimate.confidence);
+  EXPECT_GE(few.confidence_bound, full.confidence);
+  EXPECT_GT(few.faces_mapped, 0);
+  // The sample must be converted where it is read.
+  std::vector<int> holes = T;
+  holes[shape.F(0, 0)] = -1;
+  EXPECT_THROW(
+      VerifyMapOnSample(shape.V, shape.F, shape.agd, shape.max_geodesic_distance, holes, {0}),
+      Error);
 }
 
 TEST(SymmetryDetector, DefaultScriptIsTheStagesInOrder) {

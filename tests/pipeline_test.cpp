@@ -285,6 +285,26 @@ TEST(DetectSymmetry, CandidatesCompeteBelowTheBarAndTheMostConfidentWins) {
   EXPECT_EQ(same.vertex_map, r0.vertex_map);
 }
 
+// prune_candidates (on by default): candidates whose sampled confidence bound cannot
+// beat the best map so far skip their full vertex map; the answer is the same.
+TEST(DetectSymmetry, PrunedCandidatesGiveTheSameAnswer) {
+  BlobOptions bo;  // no exact symmetry: the candidates run
+  bo.target_vertices = 1500;
+  bo.seed = 2;
+  const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
+  DetectOptions all = SmallOptions();
+  all.prune_candidates = false;
+  const SymmetryResult full = DetectSymmetry(blob, all);
+  const SymmetryResult pruned = DetectSymmetry(blob, SmallOptions());
+  ASSERT_GE(full.candidates_tried, 2);
+  EXPECT_EQ(full.candidates_pruned, 0);
+  EXPECT_GE(pruned.candidates_pruned, 1);
+  EXPECT_EQ(pruned.candidates_tried, full.candidates_tried);
+  EXPECT_EQ(pruned.winner, full.winner);
+  EXPECT_EQ(pruned.vertex_map, full.vertex_map);
+  EXPECT_DOUBLE_EQ(pruned.confidence, full.confidence);
+}
+
 TEST(DetectSymmetry, PaperConfigurationAlsoWorks) {
   const Fixture& f = Animal();
   DetectOptions o = SmallOptions();

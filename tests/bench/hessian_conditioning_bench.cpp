@@ -8,11 +8,19 @@
 // RiemannianDerivatives::HessianProduct on the unit skew basis, and print the extreme
 // eigenvalues and the condition number of H, of D^{-1/2} H D^{-1/2} (D its diagonal:
 // Preconditioner::kDiagonal) and of the same in the eigenbasis of the multiplier S
-// (kEigenbasisDiagonal), plus the 1% and 10% quantiles of the last. k = 100 takes
-// about a minute per instance (a dense 4950 x 4950 eigensolve per preconditioner).
+// (kEigenbasisDiagonal), plus the 1% and 10% quantiles of the last; then, in that
+// basis, the preconditioned-CG steps a random right-hand side needs (relative residual
+// 1e-2 and 1e-3) with the diagonal and with block-Jacobi preconditioners that invert
+// the exact Hessian on the m coordinates of smallest diagonal (docs/solvers.md,
+// "Preconditioning": where the flat directions live). k = 100 takes about three
+// minutes per instance (dense 4950 x 4950 eigensolves and factorisations).
 // Not a Google Benchmark: a measurement program, built with the benchmarks.
+#include <algorithm>
 #include <cstdio>
+#include <numeric>
+#include <random>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "pcofm/fmap/problem_io.h"
@@ -55,6 +63,62 @@ void Report(const char* label, const Eigen::MatrixXd& H, bool scale) {
               w(n - 1), w(n - 1) / w(0), w(n / 100), w(n / 10));
 }
 
+// Preconditioned-CG steps to reach ||r|| <= tol ||b|| (-1: not within 10,000).
+template <class Apply>
+int PcgSteps(const Eigen::MatrixXd& H, const Eigen::VectorXd& b, Apply inverse, double tol) {
+  Eigen::VectorXd r = b, z = inverse(r), p = z;
+  double rz = r.dot(z);
+  for (int it = 1; it <= 10000; ++it) {
+    const Eigen::VectorXd Hp = H * p;
+    const double a = rz / p.dot(Hp);
+    r -= a * Hp;
+    if (r.norm() <= tol * b.norm()) return it;
+    z = inverse(r);
+    const double rz_new = r.dot(z);
+    p = z + (rz_new / rz) * p;
+    rz = rz_new;
+  }
+  return -1;
+}
+
+// H in the eigenbasis of S: CG steps with the diagonal and with exact blocks on the m
+// coordinates of smallest diagonal (m = 0: the diagonal alone).
+void ReportBlocks(const Eigen::MatrixXd& H) {
+  const Eigen::Index n = H.rows();
+  const Eigen::VectorXd d = H.diagonal().cwiseAbs();
+  std::mt19937 rng(1);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b(i) = normal(rng);
+  std::vector<int> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return d(x) < d(y); });
+  for (int m : {0, 250, 500, 750, 1000, 1250, 1500}) {
+    if (m > n) break;
+    const std::vector<int> S(order.begin(), order.begin() + m);
+    Eigen::MatrixXd HS(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j) HS(i, j) = H(S[i], S[j]);
+    const Eigen::LLT<Eigen::MatrixXd> llt(HS);
+    if (m > 0 && llt.info() != Eigen::Success) {
+      std::printf("  block m = %4d: not positive definite\n", m);
+      continue;
+    }
+    auto inverse = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd z = v.cwiseQuotient(d);
+      if (m == 0) return z;
+      Eigen::VectorXd vs(m);
+      for (int i = 0; i < m; ++i) vs(i) = v(S[i]);
+      const Eigen::VectorXd zs = llt.solve(vs);
+      for (int i = 0; i < m; ++i) z(S[i]) = zs(i);
+      return z;
+    };
+    std::printf("  block m = %4d (d <= %9.3e): CG steps %4d to 1e-2, %4d to 1e-3\n", m,
+                m > 0 ? d(order[static_cast<size_t>(m - 1)]) : 0.0, PcgSteps(H, b, inverse, 1e-2),
+                PcgSteps(H, b, inverse, 1e-3));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,7 +139,9 @@ int main(int argc, char** argv) {
     Report("H", H, false);
     Report("diagonal", H, true);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> s(model.multiplier());
-    Report("eigenbasis-diagonal", AssembleHessian(model, s.eigenvectors()), true);
+    const Eigen::MatrixXd Hv = AssembleHessian(model, s.eigenvectors());
+    Report("eigenbasis-diagonal", Hv, true);
+    ReportBlocks(Hv);
   }
   return 0;
 }

@@ -44,26 +44,53 @@ SpectralSearch::SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F,
   graph_ = internal::BuildEdgeAdjacency(static_cast<int>(points_.rows()), F);
 }
 
-std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries,
-                                         const std::vector<int>& targets_in) const {
+struct SpectralSearch::TargetIndex::Impl {
+  std::vector<int> targets;
+  std::vector<char> allowed;
+  PackedRows packed;
+  std::unique_ptr<Tree> tree;
+};
+
+SpectralSearch::TargetIndex::TargetIndex() = default;
+SpectralSearch::TargetIndex::TargetIndex(TargetIndex&&) noexcept = default;
+SpectralSearch::TargetIndex& SpectralSearch::TargetIndex::operator=(TargetIndex&&) noexcept =
+    default;
+SpectralSearch::TargetIndex::~TargetIndex() = default;
+
+SpectralSearch::TargetIndex SpectralSearch::Index(const std::vector<int>& targets_in) const {
   const int n = static_cast<int>(points_.rows());
   const int k = static_cast<int>(points_.cols());
-  std::vector<int> targets = targets_in;
-  if (targets.empty()) {
-    targets.resize(n);
-    std::iota(targets.begin(), targets.end(), 0);
+  TargetIndex index;
+  index.impl_ = std::make_unique<TargetIndex::Impl>();
+  TargetIndex::Impl& x = *index.impl_;
+  x.targets = targets_in;
+  if (x.targets.empty()) {
+    x.targets.resize(n);
+    std::iota(x.targets.begin(), x.targets.end(), 0);
   }
-  std::vector<char> allowed(n, 0);
-  for (int t : targets) allowed[t] = 1;
+  x.allowed.assign(n, 0);
+  for (int t : x.targets) x.allowed[t] = 1;
   const int dim = std::max(1, std::min(options_.tree_dims, k));
-  PackedRows packed;
-  packed.count = targets.size();
-  packed.dim = dim;
-  packed.data.resize(packed.count * dim);
-  for (size_t i = 0; i < targets.size(); ++i)
-    for (int d = 0; d < dim; ++d) packed.data[i * dim + d] = points_(targets[i], d);
-  Tree tree(dim, packed, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
+  x.packed.count = x.targets.size();
+  x.packed.dim = dim;
+  x.packed.data.resize(x.packed.count * dim);
+  for (size_t i = 0; i < x.targets.size(); ++i)
+    for (int d = 0; d < dim; ++d) x.packed.data[i * dim + d] = points_(x.targets[i], d);
+  x.tree = std::make_unique<Tree>(dim, x.packed, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  x.tree->buildIndex();
+  return index;
+}
+
+std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries,
+                                         const std::vector<int>& targets) const {
+  return Nearest(queries, Index(targets));
+}
+
+std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries, const TargetIndex& index) const {
+  const int k = static_cast<int>(points_.cols());
+  const std::vector<int>& targets = index.impl_->targets;
+  const std::vector<char>& allowed = index.impl_->allowed;
+  const Tree& tree = *index.impl_->tree;
   const int want =
       static_cast<int>(std::min<size_t>(std::max(1, options_.candidates), targets.size()));
   const Eigen::Index m = queries.rows();

@@ -13,6 +13,7 @@
 // always the global one (measured against brute force in the tests).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,7 +36,24 @@ class SpectralSearch {
   SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F,
                  const SpectralSearchOptions& options = {});
 
-  // For each query row, the nearest of `targets` (vertex ids; empty = all).
+  // The search structure over one target set (vertex ids; empty = all): build it once
+  // to query the same targets several times.
+  class TargetIndex {
+   public:
+    TargetIndex();
+    TargetIndex(TargetIndex&&) noexcept;
+    TargetIndex& operator=(TargetIndex&&) noexcept;
+    ~TargetIndex();
+
+   private:
+    friend class SpectralSearch;
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+  };
+  TargetIndex Index(const std::vector<int>& targets) const;
+  // For each query row, the nearest of the index's targets.
+  std::vector<int> Nearest(const RowMatrix& queries, const TargetIndex& index) const;
+  // The same with an index built for this call.
   std::vector<int> Nearest(const RowMatrix& queries, const std::vector<int>& targets) const;
 
   const RowMatrix& points() const { return points_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "pcofm/error.h"
@@ -24,14 +25,19 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-// T on the AGD sources only, by brute-force nearest neighbours (|S| queries).
+// T on the AGD sources only (|S| queries), by brute force: a kd-tree's principal axes
+// and build over all #V points cost more than the |S| x #V products (all the methods
+// are exact: the same answer).
 std::vector<int> MapSources(const Eigen::MatrixXd& C, const Eigen::MatrixXd& phi,
-                            const std::vector<int>& sources) {
+                            const std::vector<int>& sources, int num_threads) {
   const int k = static_cast<int>(C.rows());
   Eigen::MatrixXd q(static_cast<Eigen::Index>(sources.size()), k);
   for (size_t i = 0; i < sources.size(); ++i)
     q.row(static_cast<Eigen::Index>(i)) = phi.row(sources[i]).leftCols(k) * C.transpose();
-  return NearestRows(phi.leftCols(k), q);
+  PointwiseMapOptions search;
+  search.method = NearestNeighborMethod::kBruteForce;
+  search.num_threads = num_threads;
+  return NearestRows(phi.leftCols(k), q, search);
 }
 
 SampledZoomOutOptions ZoomOutOptionsOf(const DetectOptions& o) {
@@ -266,9 +272,10 @@ double SymmetryDetector::ScoreHypothesis(const InitialConstraints& c, SolveRecor
   r.name = "hypothesis";
   r.problem = std::make_shared<const FunctionalMapProblem>(MakeProblem(c).Truncated(kh));
   r.result = OptimizeMap(*r.problem, options_.solver);
-  const double score =
-      SourceDistortion(ctx.agd, MapSources(r.result.C, ctx.basis.eigenvectors, ctx.agd.sources),
-                       ctx.max_geodesic_distance);
+  const double score = SourceDistortion(
+      ctx.agd,
+      MapSources(r.result.C, ctx.basis.eigenvectors, ctx.agd.sources, options_.num_threads),
+      ctx.max_geodesic_distance);
   if (record) *record = std::move(r);
   return score;
 }
@@ -419,6 +426,31 @@ MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
     throw Error("map", "has " + std::to_string(T.size()) + " entries, the shape " +
                            std::to_string(ctx.V.rows()) + " vertices");
   return VerifyMap(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, options_.min_confidence);
+}
+
+SampledVerification SymmetryDetector::EstimateVerification(const Eigen::MatrixXd& C,
+                                                           const std::vector<RegionPair>& regions,
+                                                           int num_faces) const {
+  const PreparedShape& ctx = *shape_;
+  // Face f is drawn when a fixed 64-bit mix of f falls below the wanted fraction (no
+  // aliasing with the order of the faces, the same sample on every platform).
+  const double fraction = std::min(1.0, num_faces / std::max(1.0, double(ctx.F.rows())));
+  const auto threshold = static_cast<uint64_t>(fraction * 18446744073709551615.0);
+  std::vector<int> faces;
+  for (Eigen::Index f = 0; f < ctx.F.rows(); ++f) {
+    uint64_t z = static_cast<uint64_t>(f) + 0x9e3779b97f4a7c15ULL;  // splitmix64
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    if (fraction >= 1.0 || z < threshold) faces.push_back(static_cast<int>(f));
+  }
+  ConvertMapOptions co;
+  co.restrict_to_parts = options_.restrict_to_parts;
+  co.num_threads = options_.num_threads;
+  const std::vector<int> T = pcofm::ConvertMapAt(C, shape_->basis, ctx.F, regions,
+                                                 SampleVertices(ctx.F, ctx.agd, faces), true, co);
+  return VerifyMapOnSample(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, faces,
+                           options_.min_confidence);
 }
 
 FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& ctx,

@@ -2,19 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 
+#include "pcofm/error.h"
+
 namespace pcofm {
 
-double InvolutionRate(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance) {
+namespace {
+
+// Over the vertices `vertices` (all when null).
+double InvolutionRateOn(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance,
+                        const std::vector<int>* vertices) {
+  const size_t count = vertices ? vertices->size() : T.size();
   int good = 0;
-  for (size_t v = 0; v < T.size(); ++v)
-    if ((V.row(T[T[v]]) - V.row(static_cast<Eigen::Index>(v))).norm() < tolerance) ++good;
-  return T.empty() ? 0.0 : static_cast<double>(good) / static_cast<double>(T.size());
+  for (size_t i = 0; i < count; ++i) {
+    const int v = vertices ? (*vertices)[i] : static_cast<int>(i);
+    if ((V.row(T[T[v]]) - V.row(v)).norm() < tolerance) ++good;
+  }
+  return count == 0 ? 0.0 : static_cast<double>(good) / static_cast<double>(count);
 }
 
-double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) {
+// Over the faces `subset` (rows of F; all when null). *mapped: how many of them T maps
+// onto faces (either orientation).
+double OrientationReversalOn(const Eigen::MatrixXi& F, const std::vector<int>& T,
+                             const std::vector<int>* subset, long long* mapped = nullptr) {
   // (a, b, c) rotated to start at the smallest, packed 21 bits per index (exact up
   // to 2^21 vertices; beyond, unsigned arithmetic wraps and distinct faces may
   // rarely share a key, which only blurs the fraction).
@@ -30,14 +43,64 @@ double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) 
   faces.reserve(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f) faces.emplace(key(F(f, 0), F(f, 1), F(f, 2)), 1);
   long long kept = 0, reversed = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+  const Eigen::Index count = subset ? static_cast<Eigen::Index>(subset->size()) : F.rows();
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const Eigen::Index f = subset ? (*subset)[static_cast<size_t>(i)] : i;
     const int a = T[F(f, 0)], b = T[F(f, 1)], c = T[F(f, 2)];
     if (a == b || b == c || a == c) continue;
     kept += faces.count(key(a, b, c));
     reversed += faces.count(key(c, b, a));
   }
+  if (mapped != nullptr) *mapped = kept + reversed;
   if (kept + reversed < 10) return 1.0;
   return static_cast<double>(reversed) / static_cast<double>(kept + reversed);
+}
+
+double DistortionConfidence(double distortion, double D) {
+  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
+  return std::clamp(1.0 - (distortion * D / eps - 0.5) / 1.0, 0.0, 1.0);
+}
+double OrientationConfidence(double orientation_reversal) {
+  return std::clamp((orientation_reversal - 0.5) / 0.4, 0.0, 1.0);
+}
+
+MapVerification Combine(double distortion, double involution_rate, double orientation_reversal,
+                        double D, double min_confidence) {
+  MapVerification r;
+  r.distortion = distortion;
+  r.involution_rate = involution_rate;
+  r.orientation_reversal = orientation_reversal;
+  r.confidence = DistortionConfidence(distortion, D) * r.involution_rate *
+                 OrientationConfidence(orientation_reversal);
+  r.reliable = r.confidence >= min_confidence;
+  return r;
+}
+
+std::vector<int> SourceImages(const AgdResult& agd, const std::vector<int>& T) {
+  std::vector<int> image(agd.sources.size());
+  for (size_t i = 0; i < agd.sources.size(); ++i) image[i] = T[agd.sources[i]];
+  return image;
+}
+
+// The vertices of the faces, and `extra`, sorted without repeats.
+std::vector<int> FaceVertices(const Eigen::MatrixXi& F, const std::vector<int>& faces,
+                              const std::vector<int>& extra) {
+  std::vector<int> v(extra.begin(), extra.end());
+  for (int f : faces)
+    for (int c = 0; c < 3; ++c) v.push_back(F(f, c));
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+}  // namespace
+
+double InvolutionRate(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance) {
+  return InvolutionRateOn(V, T, tolerance, nullptr);
+}
+
+double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) {
+  return OrientationReversalOn(F, T, nullptr);
 }
 
 double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D) {
@@ -70,19 +133,48 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
 
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
                           double D, const std::vector<int>& T, double min_confidence) {
-  MapVerification r;
-  std::vector<int> image(agd.sources.size());
-  for (size_t i = 0; i < agd.sources.size(); ++i) image[i] = T[agd.sources[i]];
-  r.distortion = SourceDistortion(agd, image, D);
   const double eps = 1.0 / std::sqrt(20.0 * M_PI);
-  r.involution_rate = InvolutionRate(V, T, eps);
-  const double distortion_eps = r.distortion * D / eps;
-  const double dist_conf = std::clamp(1.0 - (distortion_eps - 0.5) / 1.0, 0.0, 1.0);
-  r.orientation_reversal = OrientationReversal(F, T);
-  const double orient_conf = std::clamp((r.orientation_reversal - 0.5) / 0.4, 0.0, 1.0);
-  r.confidence = dist_conf * r.involution_rate * orient_conf;
-  r.reliable = r.confidence >= min_confidence;
-  return r;
+  return Combine(SourceDistortion(agd, SourceImages(agd, T), D), InvolutionRate(V, T, eps),
+                 OrientationReversal(F, T), D, min_confidence);
+}
+
+std::vector<int> SampleVertices(const Eigen::MatrixXi& F, const AgdResult& agd,
+                                const std::vector<int>& faces) {
+  return FaceVertices(F, faces, agd.sources);
+}
+
+SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                      const AgdResult& agd, double D, const std::vector<int>& T,
+                                      const std::vector<int>& faces, double min_confidence) {
+  if (static_cast<Eigen::Index>(T.size()) != V.rows())
+    throw Error("map", "has " + std::to_string(T.size()) + " entries, the shape " +
+                           std::to_string(V.rows()) + " vertices");
+  const std::vector<int> vertices = FaceVertices(F, faces, {});
+  auto known = [&](int v) { return v >= 0 && v < V.rows() && T[v] >= 0 && T[v] < V.rows(); };
+  for (int s : agd.sources)
+    if (!known(s)) throw Error("map", "unknown at AGD source " + std::to_string(s));
+  for (int v : vertices)
+    if (!known(v) || !known(T[v]))
+      throw Error("map", "unknown at sampled vertex " + std::to_string(v) + " or its image");
+  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
+  long long mapped = 0;
+  SampledVerification out;
+  out.estimate = Combine(SourceDistortion(agd, SourceImages(agd, T), D),
+                         InvolutionRateOn(V, T, eps, &vertices),
+                         OrientationReversalOn(F, T, &faces, &mapped), D, min_confidence);
+  out.faces_mapped = static_cast<int>(mapped);
+  // Binomial bounds, three standard errors up (the variance floored at 1/n).
+  auto upper = [](double p, double n) {
+    if (n <= 0) return 1.0;
+    return std::min(1.0, p + 3.0 * std::sqrt(std::max(p * (1.0 - p), 1.0 / n) / n));
+  };
+  const double inv_upper =
+      upper(out.estimate.involution_rate, static_cast<double>(vertices.size()));
+  const double orient_upper =
+      mapped < 10 ? 1.0 : upper(out.estimate.orientation_reversal, static_cast<double>(mapped));
+  out.confidence_bound = DistortionConfidence(out.estimate.distortion, D) * inv_upper *
+                         OrientationConfidence(orient_upper);
+  return out;
 }
 
 }  // namespace pcofm

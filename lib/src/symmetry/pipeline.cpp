@@ -155,9 +155,13 @@ namespace {
 // the hypotheses, the fallback and the verification; the result is in the input
 // numbering.
 // fallback_start: the fallback's C if the path gets there (default: FallbackStart).
+// prune_below > 0: the confidence to beat. The candidate's confidence is first estimated
+// on a sample (EstimateVerification); if even its upper bound is below prune_below, the
+// run ends there, before ConvertMap, with an empty vertex map (pruned).
 SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
                                const std::vector<SymmetricPairs>& hypotheses, double pairs_seconds,
-                               const Eigen::MatrixXd* fallback_start = nullptr) {
+                               const Eigen::MatrixXd* fallback_start = nullptr,
+                               double prune_below = 0) {
   const PreparedShape& ctx = d.shape();
   const DetectOptions& o = d.options();
   SymmetryResult result;
@@ -247,6 +251,21 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
     clock.End("zoomout");
   }
   result.C2 = C2;
+
+  if (prune_below > 0) {
+    const SampledVerification sampled = d.EstimateVerification(C2, reliable);
+    const MapVerification& estimate = sampled.estimate;
+    clock.End("estimate_verification");
+    if (sampled.confidence_bound < prune_below) {
+      result.confidence = estimate.confidence;
+      result.involution_rate = estimate.involution_rate;
+      result.distortion = estimate.distortion;
+      result.orientation_reversal = estimate.orientation_reversal;
+      result.pruned = true;
+      result.timings.push_back({"total", Seconds(t_total)});
+      return result;
+    }
+  }
 
   // --- 3.1 ConvertMap.
   const std::vector<int> T = d.ConvertMap(C2, reliable);
@@ -371,6 +390,7 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   auto competes = [&](size_t i) {
     const SymmetryResult& r = found[i];
     if (i == 0) return true;
+    if (r.pruned) return false;
     const double stationary = Agreement(ctx, r.vertex_map, {});
     return r.orientation_reversal >= 0.5 && stationary >= kMinStationary && stationary < 0.5;
   };
@@ -380,16 +400,25 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
     return o.max_symmetries == 1 && found.size() > 1 &&
            found.back().confidence >= o.compete_below && competes(found.size() - 1);
   };
+  // With one answer wanted, a candidate that cannot beat the best map so far is pruned
+  // before its full conversion (DetectFromPairs).
+  auto prune_below = [&] {
+    if (o.max_symmetries != 1 || !o.prune_candidates) return 0.0;
+    double best = 0;
+    for (size_t i = 0; i < found.size(); ++i)
+      if (competes(i)) best = std::max(best, found[i].confidence);
+    return best;
+  };
   for (const auto& [score, i] : scored) {
     if (done()) break;
     if (i == 0 && skip_pairs_0 && !P1.pairs.empty()) continue;
-    found.push_back(DetectFromPairs(d, P1, {hypotheses[i]}, 0.0));
+    found.push_back(DetectFromPairs(d, P1, {hypotheses[i]}, 0.0, nullptr, prune_below()));
     sources.push_back("pairs:" + std::to_string(i));
   }
   if (o.use_fallback && !done()) {
     const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(std::min(kStarts, m), nullptr);
     for (size_t i = skip_start_0 ? 1 : 0; i < starts.size() && !done(); ++i) {
-      found.push_back(DetectFromPairs(d, P1, {}, 0.0, &starts[i]));
+      found.push_back(DetectFromPairs(d, P1, {}, 0.0, &starts[i], prune_below()));
       sources.push_back("fallback:" + std::to_string(i));
     }
   }
@@ -415,6 +444,8 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   best.timings = std::move(timings);
   best.symmetries = std::move(list);
   best.candidates_tried = static_cast<int>(found.size());
+  best.candidates_pruned = static_cast<int>(
+      std::count_if(found.begin(), found.end(), [](const SymmetryResult& r) { return r.pruned; }));
   best.winner = sources[kept[0]];
   auto total = std::find_if(best.timings.begin(), best.timings.end(),
                             [](const StageTime& s) { return s.name == "total"; });

@@ -109,6 +109,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   }
   if (r.candidates_tried > 0) {
     j["candidates_tried"] = r.candidates_tried;
+    j["candidates_pruned"] = r.candidates_pruned;
     j["winner"] = r.winner;
   }
   j["basis"] = {{"method", r.basis_method},

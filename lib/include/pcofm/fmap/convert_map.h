@@ -40,4 +40,15 @@ std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
                             const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
                             const ConvertMapOptions& options = {});
 
+// The same map at the given vertices only: T[v] for v in `vertices` equals ConvertMap's
+// (each vertex's search depends only on its own row and its region), every other
+// entry is -1. with_images: also at the images T[v] of those vertices (T(T(v)) known
+// for every v given), the search structures built once for both. Costs about the
+// number of vertices converted / #V of ConvertMap, plus the search structures.
+// \throw pcofm::Error("vertices", ...) for an index out of range.
+std::vector<int> ConvertMapAt(const Eigen::MatrixXd& C, const Eigenbasis& basis,
+                              const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
+                              const std::vector<int>& vertices, bool with_images = false,
+                              const ConvertMapOptions& options = {});
+
 }  // namespace pcofm

@@ -119,6 +119,13 @@ class SymmetryDetector {
                               const std::vector<RegionPair>& regions) const;
   // The self-check of T (map_verification.h) on this shape.
   MapVerification Verify(const std::vector<int>& T) const;
+  // Verify(ConvertMap(C, regions)) estimated on num_faces faces drawn by a fixed hash of
+  // their index (VerifyMapOnSample; all faces if there are fewer): the map is converted
+  // at the sampled faces' vertices, their images and the AGD sources only, about a
+  // quarter of ConvertMap's cost on a 50k-vertex shape.
+  SampledVerification EstimateVerification(const Eigen::MatrixXd& C,
+                                           const std::vector<RegionPair>& regions,
+                                           int num_faces = 2000) const;
 
   // eps_SDF, the SDF threshold the disks grow by (step 1.3).
   double eps_sdf() const;

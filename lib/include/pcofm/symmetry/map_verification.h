@@ -41,6 +41,30 @@ struct MapVerification {
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
                           double D, const std::vector<int>& T, double min_confidence = 0.5);
 
+// The same measures estimated on a sample, for T known (>= 0) only on the AGD sources,
+// on the vertices of `faces` (rows of F) and on those vertices' images (-1 elsewhere,
+// e.g. from ConvertMapAt): the involution rate over the sampled faces' vertices, the
+// orientation over the sampled faces that T maps onto faces, the distortion exactly
+// (it needs only the sources). The orientation is the noisy one: a reflection maps
+// only ~5% of a 50k-vertex mesh's faces exactly onto faces, ~100 of 2,000 sampled.
+// confidence_bound: the confidence with the involution rate and the orientation
+// fraction each raised by three binomial standard errors (sqrt(max(p(1-p), 1/n) / n);
+// the orientation term is 1 when fewer than 10 sampled faces map onto faces): a map
+// whose bound is below a rival's confidence is very unlikely to beat it.
+// \throw pcofm::Error("map", ...) if T is -1 where the sample needs it.
+struct SampledVerification {
+  MapVerification estimate;
+  double confidence_bound = 1;
+  int faces_mapped = 0;  // sampled faces T maps onto faces
+};
+SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                      const AgdResult& agd, double D, const std::vector<int>& T,
+                                      const std::vector<int>& faces, double min_confidence = 0.5);
+// The vertices VerifyMapOnSample needs T at, before their images: the sources and the
+// vertices of `faces`, sorted, without repeats.
+std::vector<int> SampleVertices(const Eigen::MatrixXi& F, const AgdResult& agd,
+                                const std::vector<int>& faces);
+
 // The measures one by one. tolerance: eps in V's units.
 double InvolutionRate(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance);
 double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T);

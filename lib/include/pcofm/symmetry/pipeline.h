@@ -144,6 +144,12 @@ struct DetectOptions {
   // this confidence, and the most confident map is returned (SymmetryResult::winner;
   // docs/pipeline.md measures it). 0: never (Paper()).
   double compete_below = 0.95;
+  // With one answer wanted, a candidate is pruned before its full vertex map when its
+  // confidence, estimated on 2,000 sampled faces, cannot reach the best map's so far:
+  // its upper bound (three standard errors, SymmetryDetector::EstimateVerification) is
+  // below it. The answer is the same either way unless an estimate is off by more than
+  // that bound (none in TOSCA's candidate runs; docs/pipeline.md).
+  bool prune_candidates = true;
   int num_threads = 2;  // stages run concurrently where independent
   // Called at the end of every stage with its name and seconds.
   std::function<void(const std::string& stage, double seconds)> progress;
@@ -222,6 +228,8 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Double("compete_below", &o.compete_below,
            "a map less confident than this competes with the other candidates (0: never)",
            Bounds::Between(0, 1));
+  f.Bool("prune_candidates", &o.prune_candidates,
+         "skip the full map of a candidate whose sampled confidence bound cannot win");
   f.Int("max_symmetries", &o.max_symmetries,
         "distinct reflections returned, most confident first (1: one answer)",
         Bounds::Between(1, 16));
@@ -311,6 +319,13 @@ struct SymmetryResult {
   // until one reached the bar), and the source (as FoundSymmetry::source) of the one
   // returned; 0 and "" otherwise.
   int candidates_tried = 0;
+  // Of those, how many were pruned: with one answer wanted, a candidate whose
+  // confidence, estimated on a sample of faces before its full vertex map, is more than
+  // 0.1 below the best map so far is not converted (it cannot win).
+  int candidates_pruned = 0;
+  // This result is such a pruned candidate: no vertex map; confidence and the
+  // verification measures are the estimates (internal to the candidate search).
+  bool pruned = false;
   std::string winner;
   std::vector<StageTime> timings;
   std::vector<SolveRecord> solves;      // in the order they ran
