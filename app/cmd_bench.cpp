@@ -232,9 +232,12 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
     gt_index.push_back(static_cast<int>(i));
   }
   t1 = Clock::now();
-  const MapEvaluator evaluator(
-      c.mesh.V, c.mesh.F, gt, {},
-      component ? SurfaceArea(c.mesh.V, c.mesh.F) : SurfaceArea(mesh.V, mesh.F));
+  const double area = component ? SurfaceArea(c.mesh.V, c.mesh.F) : SurfaceArea(mesh.V, mesh.F);
+  // The preparation's heat solver is built on the same mesh (moved and scaled to unit
+  // area): the evaluator reuses its factorisation.
+  const MapEvaluator evaluator = prepared.heat
+                                     ? MapEvaluator(*prepared.heat, prepared.scale, gt, area)
+                                     : MapEvaluator(c.mesh.V, c.mesh.F, gt, {}, area);
   j["evaluation_setup_seconds"] = std::chrono::duration<double>(Clock::now() - t1).count();
   j["eps"] = evaluator.eps();
   j["num_pairs"] = pairs.size();

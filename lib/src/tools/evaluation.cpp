@@ -88,6 +88,23 @@ MapEvaluator::MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   distance_ = HeatGeodesics(V, F, hopt).DistanceMatrix(targets);
 }
 
+MapEvaluator::MapEvaluator(const HeatGeodesics& heat, double unit,
+                           const std::vector<std::pair<int, int>>& pairs, double area)
+    : pairs_(pairs) {
+  if (!(unit > 0) || !std::isfinite(unit)) throw Error("unit", "must be positive and finite");
+  if (!(area > 0) || !std::isfinite(area)) throw Error("area", "must be positive and finite");
+  const int n = heat.num_vertices();
+  std::vector<int> targets;
+  for (const auto& [u, v] : pairs) {
+    if (u < 0 || u >= n || v < 0 || v >= n)
+      throw Error("pairs",
+                  "vertex index out of range for a mesh of " + std::to_string(n) + " vertices");
+    targets.push_back(v);
+  }
+  eps_ = std::sqrt(area / (20.0 * M_PI));
+  distance_ = heat.DistanceMatrix(targets) / unit;
+}
+
 MapEvaluation MapEvaluator::Evaluate(const std::vector<int>& map) const {
   const int n = static_cast<int>(distance_.rows());
   if (static_cast<int>(map.size()) != n)

@@ -21,6 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "pcofm/geometry/geodesics.h"
+
 namespace pcofm {
 
 // "u u'" per line (0-based). \throw pcofm::Error(path, problem).
@@ -53,6 +55,15 @@ class MapEvaluator {
   MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                const std::vector<std::pair<int, int>>& pairs, const EvaluationOptions& options = {},
                double area = -1);
+  // The same from a heat-method solver already factorised on this mesh moved and
+  // scaled by `unit` (V' = (V - c) unit, as PreparedShape's heat: its distances are
+  // unit times the mesh's), with HeatGeodesicsOptions' defaults (the intrinsic Delaunay
+  // triangulation, time factor 1, as EvaluationOptions' default): it saves the
+  // factorisation. area: the area that sets eps, in the mesh's units (> 0).
+  // \throw pcofm::Error("pairs", ...) for indices out of range, ("unit" / "area", ...)
+  // unless both are positive and finite.
+  MapEvaluator(const HeatGeodesics& heat, double unit,
+               const std::vector<std::pair<int, int>>& pairs, double area);
   // map: #V. \throw pcofm::Error("map", problem) for a wrong size or index.
   MapEvaluation Evaluate(const std::vector<int>& map) const;
   double eps() const { return eps_; }
