@@ -12,8 +12,8 @@
 // basis, the preconditioned-CG steps a random right-hand side needs (relative residual
 // 1e-2 and 1e-3) with the diagonal and with block-Jacobi preconditioners that invert
 // the exact Hessian on the m coordinates of smallest diagonal (docs/solvers.md,
-// "Preconditioning": where the flat directions live). k = 100 takes about three
-// minutes per instance (dense 4950 x 4950 eigensolves and factorisations).
+// "Preconditioning": where the flat directions live). k = 100 takes about ten minutes
+// per instance on one core (three dense 4950 x 4950 eigensolves).
 // Not a Google Benchmark: a measurement program, built with the benchmarks.
 #include <algorithm>
 #include <cstdio>
