@@ -12,6 +12,40 @@ namespace pcofm {
 
 namespace {
 
+// The searches of ConvertMap in order (sources -> targets): all -> all without
+// regions; else the rest (outside every disk) -> the rest, then each disk pair's
+// source -> target and, for a non-stationary pair, target -> source.
+struct Run {
+  std::vector<int> sources, targets;
+  internal::SpectralSearch::TargetIndex index;  // built on first use
+  bool indexed = false;
+};
+
+std::vector<Run> SearchRuns(const std::vector<int>& all, const std::vector<RegionPair>& regions,
+                            bool restrict_to_parts) {
+  const int n = static_cast<int>(all.size());
+  std::vector<Run> runs;
+  if (!restrict_to_parts || regions.empty()) {
+    runs.push_back({all, all, {}, false});
+    return runs;
+  }
+  std::vector<bool> in_part(n, false);
+  for (const auto& p : regions) {
+    for (int v : p.source.vertices) in_part[v] = true;
+    for (int v : p.target.vertices) in_part[v] = true;
+  }
+  std::vector<int> rest;
+  for (int v = 0; v < n; ++v)
+    if (!in_part[v]) rest.push_back(v);
+  runs.push_back({rest, rest, {}, false});
+  for (const auto& p : regions) {
+    runs.push_back({p.source.vertices, p.target.vertices, {}, false});
+    if (p.source.center != p.target.center)
+      runs.push_back({p.target.vertices, p.source.vertices, {}, false});
+  }
+  return runs;
+}
+
 // ConvertMap at the vertices with wanted[v] (all of them when wanted is empty); with
 // images, then also at the images of those vertices, with the same search structures.
 // The searches run in the order below, and a vertex in several runs keeps the last
@@ -31,33 +65,9 @@ std::vector<int> Convert(const Eigen::MatrixXd& C, const Eigenbasis& basis,
   const internal::RowMatrix& Phi = search.points();
   const Eigen::MatrixXd Ct = C.transpose();
 
-  // The runs (sources -> targets).
-  struct Run {
-    std::vector<int> sources, targets;
-    internal::SpectralSearch::TargetIndex index;
-    bool indexed = false;
-  };
-  std::vector<Run> runs;
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
-  if (!options.restrict_to_parts || regions.empty()) {
-    runs.push_back({all, all, {}, false});
-  } else {
-    std::vector<bool> in_part(n, false);
-    for (const auto& p : regions) {
-      for (int v : p.source.vertices) in_part[v] = true;
-      for (int v : p.target.vertices) in_part[v] = true;
-    }
-    std::vector<int> rest;
-    for (int v = 0; v < n; ++v)
-      if (!in_part[v]) rest.push_back(v);
-    runs.push_back({rest, rest, {}, false});
-    for (const auto& p : regions) {
-      runs.push_back({p.source.vertices, p.target.vertices, {}, false});
-      if (p.source.center != p.target.center)
-        runs.push_back({p.target.vertices, p.source.vertices, {}, false});
-    }
-  }
+  std::vector<Run> runs = SearchRuns(all, regions, options.restrict_to_parts);
   Run left{{}, all, {}, false};  // anything left (a disk whose partner is empty): unrestricted
 
   std::vector<int> T(n, -1);

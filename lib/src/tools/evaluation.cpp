@@ -70,11 +70,10 @@ void SaveVertexMap(const std::string& path, const std::vector<int>& map) {
   });
 }
 
-MapEvaluator::MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                           const std::vector<std::pair<int, int>>& pairs,
-                           const EvaluationOptions& options, double area)
-    : pairs_(pairs) {
-  const int n = static_cast<int>(V.rows());
+namespace {
+
+// The ground-truth points u' of the pairs, checked against a mesh of n vertices.
+std::vector<int> PairTargets(const std::vector<std::pair<int, int>>& pairs, int n) {
   std::vector<int> targets;
   for (const auto& [u, v] : pairs) {
     if (u < 0 || u >= n || v < 0 || v >= n)
@@ -82,6 +81,16 @@ MapEvaluator::MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                   "vertex index out of range for a mesh of " + std::to_string(n) + " vertices");
     targets.push_back(v);
   }
+  return targets;
+}
+
+}  // namespace
+
+MapEvaluator::MapEvaluator(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                           const std::vector<std::pair<int, int>>& pairs,
+                           const EvaluationOptions& options, double area)
+    : pairs_(pairs) {
+  const std::vector<int> targets = PairTargets(pairs, static_cast<int>(V.rows()));
   eps_ = std::sqrt((area > 0 ? area : SurfaceArea(V, F)) / (20.0 * M_PI));
   HeatGeodesicsOptions hopt;
   hopt.intrinsic_delaunay = options.intrinsic_delaunay;
@@ -93,14 +102,7 @@ MapEvaluator::MapEvaluator(const HeatGeodesics& heat, double unit,
     : pairs_(pairs) {
   if (!(unit > 0) || !std::isfinite(unit)) throw Error("unit", "must be positive and finite");
   if (!(area > 0) || !std::isfinite(area)) throw Error("area", "must be positive and finite");
-  const int n = heat.num_vertices();
-  std::vector<int> targets;
-  for (const auto& [u, v] : pairs) {
-    if (u < 0 || u >= n || v < 0 || v >= n)
-      throw Error("pairs",
-                  "vertex index out of range for a mesh of " + std::to_string(n) + " vertices");
-    targets.push_back(v);
-  }
+  const std::vector<int> targets = PairTargets(pairs, heat.num_vertices());
   eps_ = std::sqrt(area / (20.0 * M_PI));
   distance_ = heat.DistanceMatrix(targets) / unit;
 }
