@@ -150,6 +150,21 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 
 namespace {
 
+// A candidate's map C2 cannot beat prune_below: the upper bound of its confidence,
+// estimated on a sample of faces, is below it. Then *result is marked pruned and gets
+// the estimates.
+bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2,
+           const std::vector<RegionPair>& reliable, double prune_below, SymmetryResult* result) {
+  const SampledVerification sampled = d.EstimateVerification(C2, reliable);
+  if (!(sampled.confidence_bound < prune_below)) return false;
+  result->confidence = sampled.estimate.confidence;
+  result->involution_rate = sampled.estimate.involution_rate;
+  result->distortion = sampled.estimate.distortion;
+  result->orientation_reversal = sampled.estimate.orientation_reversal;
+  result->pruned = true;
+  return true;
+}
+
 // Algorithm 1 from step 1.3 on, for the hypotheses given (pair sets in the prepared
 // numbering, best first); P1 is the report's step 1.2. The script of detector.h with
 // the hypotheses, the fallback and the verification; the result is in the input
@@ -253,15 +268,9 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   result.C2 = C2;
 
   if (prune_below > 0) {
-    const SampledVerification sampled = d.EstimateVerification(C2, reliable);
-    const MapVerification& estimate = sampled.estimate;
+    const bool pruned = Prune(d, C2, reliable, prune_below, &result);
     clock.End("estimate_verification");
-    if (sampled.confidence_bound < prune_below) {
-      result.confidence = estimate.confidence;
-      result.involution_rate = estimate.involution_rate;
-      result.distortion = estimate.distortion;
-      result.orientation_reversal = estimate.orientation_reversal;
-      result.pruned = true;
+    if (pruned) {
       result.timings.push_back({"total", Seconds(t_total)});
       return result;
     }
