@@ -365,13 +365,17 @@ std::vector<Eigen::MatrixXd> SymmetryDetector::FallbackStarts(int count,
           if (pattern & (1 << j)) C(j + 1, j + 1) = -1;
         if (kmax > m + 1) {
           // One ICP step at size m + 1, then ZoomOut to kmax - 1 on the sources.
+          // Brute force: for 150 points in <= 20 dimensions it is cheaper than a
+          // kd-tree's principal axes and build at each of the 12 searches (all exact).
           ZoomOutLoopOptions lo;
           lo.iterations_at_start = 1;
           lo.orthogonal = true;
+          lo.search.method = NearestNeighborMethod::kBruteForce;
           lo.search.num_threads = 1;
           C = ZoomOutOnSample(C, phiS, Eigen::VectorXd(), kmax - 1, lo).C;
         }
         PointwiseMapOptions search;
+        search.method = NearestNeighborMethod::kBruteForce;
         search.num_threads = 1;
         const std::vector<int> image = NearestRows(  // indices into S
             phiS.leftCols(C.rows()), phiS.leftCols(C.rows()) * C.transpose(), search);
