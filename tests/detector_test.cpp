@@ -151,6 +151,7 @@ TEST(SymmetryDetector, SampledConversionAndVerificationAgreeWithTheFullOnes) {
   EXPECT_GE(few.confidence_bound, few.estimate.confidence);
   EXPECT_GE(few.confidence_bound, full.confidence);
   EXPECT_GT(few.faces_mapped, 0);
+  EXPECT_THROW(d.EstimateVerification(C2, c.regions, 0), Error);
   // The sample must be converted where it is read.
   std::vector<int> holes = T;
   holes[shape.F(0, 0)] = -1;

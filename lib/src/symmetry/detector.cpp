@@ -436,17 +436,19 @@ SampledVerification SymmetryDetector::EstimateVerification(const Eigen::MatrixXd
                                                            const std::vector<RegionPair>& regions,
                                                            int num_faces) const {
   const PreparedShape& ctx = *shape_;
+  if (num_faces < 1) throw Error("num_faces", "must be at least 1");
   // Face f is drawn when a fixed 64-bit mix of f falls below the wanted fraction (no
   // aliasing with the order of the faces, the same sample on every platform).
-  const double fraction = std::min(1.0, num_faces / std::max(1.0, double(ctx.F.rows())));
-  const auto threshold = static_cast<uint64_t>(fraction * 18446744073709551615.0);
+  const double fraction = num_faces / std::max(1.0, static_cast<double>(ctx.F.rows()));
+  const bool all = fraction >= 1.0;
+  const auto threshold = all ? 0 : static_cast<uint64_t>(fraction * 18446744073709551616.0);
   std::vector<int> faces;
   for (Eigen::Index f = 0; f < ctx.F.rows(); ++f) {
     uint64_t z = static_cast<uint64_t>(f) + 0x9e3779b97f4a7c15ULL;  // splitmix64
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     z ^= z >> 31;
-    if (fraction >= 1.0 || z < threshold) faces.push_back(static_cast<int>(f));
+    if (all || z < threshold) faces.push_back(static_cast<int>(f));
   }
   ConvertMapOptions co;
   co.restrict_to_parts = options_.restrict_to_parts;

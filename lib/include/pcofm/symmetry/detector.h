@@ -123,6 +123,7 @@ class SymmetryDetector {
   // their index (VerifyMapOnSample; all faces if there are fewer): the map is converted
   // at the sampled faces' vertices, their images and the AGD sources only, about a
   // quarter of ConvertMap's cost on a 50k-vertex shape.
+  // \throw pcofm::Error("num_faces", ...) unless num_faces >= 1.
   SampledVerification EstimateVerification(const Eigen::MatrixXd& C,
                                            const std::vector<RegionPair>& regions,
                                            int num_faces = 2000) const;
