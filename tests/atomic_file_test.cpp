@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "pcofm/error.h"
 #include "support/mesh_fixtures.h"
@@ -42,6 +43,24 @@ TEST(WriteFileAtomically, WritesAndReplaces) {
   struct stat st {};
   ASSERT_EQ(::stat(path.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u) << "an existing file's permissions are kept";
+  EXPECT_EQ(CountFiles(dir.path()), 1);
+}
+
+// A pipe (like /dev/null or /dev/stdout, a device) is written in place: a rename over it
+// would replace it by a regular file (as root, /dev/null itself).
+TEST(WriteFileAtomically, WritesAFifoInPlace) {
+  TempDir dir;
+  const std::string path = dir.File("pipe");
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  EXPECT_NO_THROW(CheckOutputPath(path));
+  std::string received;
+  std::thread reader([&] { received = ReadFileToString(path); });
+  WriteFileAtomically(path, [](std::ostream& os) { os << "through the pipe"; });
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode)) << "the pipe is still a pipe";
   EXPECT_EQ(CountFiles(dir.path()), 1);
 }
 

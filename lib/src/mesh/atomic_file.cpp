@@ -92,7 +92,14 @@ bool CheckTarget(const std::string& path, struct stat* target) {
 
 void CheckOutputPath(const std::string& path) {
   struct stat target {};
-  CheckTarget(path, &target);
+  if (CheckTarget(path, &target) && !S_ISREG(target.st_mode)) {
+    // A device or a pipe (/dev/null, /dev/stdout) is written in place.
+    if (::access(path.c_str(), W_OK) != 0) {
+      const int e = errno;
+      throw Error(path, "cannot write: " + ErrnoText(e));
+    }
+    return;
+  }
   const std::string dir = DirectoryOf(path);
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     const int e = errno;
@@ -100,10 +107,39 @@ void CheckOutputPath(const std::string& path) {
   }
 }
 
+namespace {
+
+// A device or a pipe cannot be replaced by a rename (as root, renaming over /dev/null
+// would turn it into a regular file): it is written in place.
+void WriteInPlace(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    throw Error(path, "cannot write: " + ErrnoText(e));
+  }
+  FdBuf buf(fd);
+  std::ostream os(&buf);
+  try {
+    writer(os);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  os.flush();
+  const int error = buf.error();
+  const bool ok = static_cast<bool>(os);
+  ::close(fd);
+  if (error != 0) throw Error(path, "writing failed: " + ErrnoText(error));
+  if (!ok) throw Error(path, "writing failed");
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer,
                          bool /*binary*/) {
   struct stat target {};
   const bool exists = CheckTarget(path, &target);
+  if (exists && !S_ISREG(target.st_mode)) return WriteInPlace(path, writer);
   const std::string dir = DirectoryOf(path);
 
   static std::atomic<unsigned> counter{0};

@@ -8,6 +8,8 @@
 // passed on as it is); `path` is untouched. A missing directory, a directory
 // given as the path, or no permission to write is reported the same way.
 // An existing file's permission bits are kept.
+// A path that is a device or a pipe (/dev/null, /dev/stdout, a FIFO) is written in
+// place instead: a rename would replace it (as root, /dev/null by a regular file).
 #pragma once
 
 #include <cstdint>
