@@ -12,6 +12,9 @@ namespace pcofm {
 
 namespace {
 
+// The benchmark's threshold at unit area, sqrt(1 / (20 pi)).
+const double kEps = 1.0 / std::sqrt(20.0 * M_PI);
+
 // Over the vertices `vertices` (all when null).
 double InvolutionRateOn(const Eigen::MatrixXd& V, const std::vector<int>& T, double tolerance,
                         const std::vector<int>* vertices) {
@@ -57,8 +60,7 @@ double OrientationReversalOn(const Eigen::MatrixXi& F, const std::vector<int>& T
 }
 
 double DistortionConfidence(double distortion, double D) {
-  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
-  return std::clamp(1.0 - (distortion * D / eps - 0.5) / 1.0, 0.0, 1.0);
+  return std::clamp(1.0 - (distortion * D / kEps - 0.5) / 1.0, 0.0, 1.0);
 }
 double OrientationConfidence(double orientation_reversal) {
   return std::clamp((orientation_reversal - 0.5) / 0.4, 0.0, 1.0);
@@ -133,8 +135,7 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
 
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
                           double D, const std::vector<int>& T, double min_confidence) {
-  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
-  return Combine(SourceDistortion(agd, SourceImages(agd, T), D), InvolutionRate(V, T, eps),
+  return Combine(SourceDistortion(agd, SourceImages(agd, T), D), InvolutionRate(V, T, kEps),
                  OrientationReversal(F, T), D, min_confidence);
 }
 
@@ -156,11 +157,10 @@ SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::Mat
   for (int v : vertices)
     if (!known(v) || !known(T[v]))
       throw Error("map", "unknown at sampled vertex " + std::to_string(v) + " or its image");
-  const double eps = 1.0 / std::sqrt(20.0 * M_PI);
   long long mapped = 0;
   SampledVerification out;
   out.estimate = Combine(SourceDistortion(agd, SourceImages(agd, T), D),
-                         InvolutionRateOn(V, T, eps, &vertices),
+                         InvolutionRateOn(V, T, kEps, &vertices),
                          OrientationReversalOn(F, T, &faces, &mapped), D, min_confidence);
   out.faces_mapped = static_cast<int>(mapped);
   // Binomial bounds, three standard errors up (the variance floored at 1/n).
