@@ -11,6 +11,15 @@ option(PCOFM_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(PCOFM_BUILD_PYTHON "Build the Python module (pybind11)" OFF)
 option(PCOFM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PCOFM_BUILD_FUZZERS "Build libFuzzer targets (requires clang)" OFF)
+# The generated shapes (`pcofm make-shape`, pcofm::MakeShape) mesh implicit surfaces with
+# CGAL Mesh_3: the longest file of the build (about 100 s of one core). scripts/demo.sh
+# configures a new tree without it; scripts/test.sh turns it on in the same tree. The
+# tests, the examples and the Python module need it.
+option(PCOFM_WITH_MESHER "Build the shape generators' mesher (CGAL Mesh_3)" ON)
+if(NOT PCOFM_WITH_MESHER AND (PCOFM_BUILD_TESTS OR PCOFM_BUILD_PYTHON))
+  message(FATAL_ERROR "PCOFM_BUILD_TESTS and PCOFM_BUILD_PYTHON need PCOFM_WITH_MESHER=ON "
+                      "(the tests and the module use the generated shapes)")
+endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

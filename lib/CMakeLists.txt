@@ -47,6 +47,12 @@ target_compile_definitions(pcofm PRIVATE $<$<CONFIG:Release>:CGAL_NDEBUG>)
 # shapes (CGAL Mesh_3), bending, the benchmark protocol and data layout, reports and
 # colours (include/pcofm/tools/). pcofm::tools in the installed package.
 file(GLOB PCOFM_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/*.cpp)
+# Without the mesher, MakeShape and its kinds throw pcofm::Error naming the option.
+if(PCOFM_WITH_MESHER)
+  list(FILTER PCOFM_TOOLS_SOURCES EXCLUDE REGEX "/shapes_without_mesher\\.cpp$")
+else()
+  list(FILTER PCOFM_TOOLS_SOURCES EXCLUDE REGEX "/shapes_mesher\\.cpp$")
+endif()
 add_library(pcofm_tools ${PCOFM_TOOLS_SOURCES})
 add_library(pcofm::tools ALIAS pcofm_tools)
 target_include_directories(pcofm_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

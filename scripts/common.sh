@@ -51,10 +51,12 @@ pcofm_configure() {
 # the given targets only: `pcofm_build_targets pcofm_cli` is what scripts/demo.sh
 # needs (the library and the CLI; a new tree is configured without the tests and the
 # module, whose packages demo.sh does not install; an existing tree keeps its
-# options). Both use the same tree and cache: the options change no compile flag,
-# so test.sh after demo.sh only builds the rest.
+# options). A new tree for the demo also leaves out the shape generators' mesher
+# (PCOFM_WITH_MESHER, CGAL Mesh_3: ~100 s of one core, and the demo ships its shape).
+# Both use the same tree and cache: the options change no compile flag, so test.sh
+# after demo.sh only builds the rest.
 pcofm_build() {
-  pcofm_configure -DPCOFM_BUILD_TESTS=ON -DPCOFM_BUILD_PYTHON=ON "$@"
+  pcofm_configure -DPCOFM_WITH_MESHER=ON -DPCOFM_BUILD_TESTS=ON -DPCOFM_BUILD_PYTHON=ON "$@"
   cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS"
 }
 
@@ -62,7 +64,7 @@ pcofm_build_targets() {
   if [[ -f "$PCOFM_BUILD_DIR/CMakeCache.txt" ]]; then
     pcofm_configure
   else
-    pcofm_configure -DPCOFM_BUILD_TESTS=OFF -DPCOFM_BUILD_PYTHON=OFF
+    pcofm_configure -DPCOFM_BUILD_TESTS=OFF -DPCOFM_BUILD_PYTHON=OFF -DPCOFM_WITH_MESHER=OFF
   fi
   local t
   for t in "$@"; do cmake --build "$PCOFM_BUILD_DIR" -j "$PCOFM_JOBS" --target "$t"; done
