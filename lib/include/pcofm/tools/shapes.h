@@ -46,6 +46,10 @@
 // 1.72 long (tail tip to nose), 1.27 high and 0.39 wide; the humanoid is 1.75
 // tall and stands on y = 0. Both have named limbs (Limb) that
 // BendNearIsometric (pcofm/tools/bend.h) can pose.
+//
+// A build configured with -DPCOFM_WITH_MESHER=OFF (scripts/demo.sh's new tree: the
+// mesher is the longest file to compile) has no step 2: every generator that meshes
+// an implicit surface throws pcofm::Error("shape", ...) naming the option.
 #pragma once
 
 #include <cstdint>
