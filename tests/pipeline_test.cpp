@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "pcofm/fmap/convert_map.h"
@@ -347,6 +348,25 @@ TEST(ConvertMap, RecoversTheTruthFromItsFunctionalMap) {
   EXPECT_GT(static_cast<double>(agree) / n, 0.97);
   EXPECT_GE(fast_near, brute_near - n / 100);
   EXPECT_GT(static_cast<double>(fast_near) / n, 0.85);
+
+  // The search ends with a descent along mesh edges: no neighbour of an answer is
+  // nearer to the query (up to rounding), and the answer is never farther than the
+  // exact nearest neighbour's own neighbours would make it.
+  const Eigen::MatrixXd Phi = p.basis.eigenvectors.leftCols(k);
+  const Eigen::MatrixXd Q = Phi * C.transpose();
+  std::vector<std::set<int>> ring(static_cast<size_t>(n));
+  for (Eigen::Index t = 0; t < p.F.rows(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      ring[p.F(t, c)].insert(p.F(t, (c + 1) % 3));
+      ring[p.F(t, (c + 1) % 3)].insert(p.F(t, c));
+    }
+  int not_minimum = 0;
+  for (int v = 0; v < n; ++v) {
+    const double at = (Phi.row(fast[v]) - Q.row(v)).squaredNorm();
+    for (int w : ring[fast[v]])
+      if ((Phi.row(w) - Q.row(v)).squaredNorm() < at * (1 - 1e-12)) ++not_minimum;
+  }
+  EXPECT_EQ(not_minimum, 0);
 }
 
 // The orientation operator O_f (orientation.h) of a symmetric f anticommutes with

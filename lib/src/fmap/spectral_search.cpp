@@ -36,6 +36,30 @@ inline double Dist2(const double* a, const double* b, int k) {
   return s;
 }
 
+// Dist2 of `count` rows of `points` to q (out[j] for rows[j]), four rows at a time:
+// each row's sum runs in Dist2's order, so every value equals Dist2's bit for bit,
+// and the four independent sums hide the add latency a single sum waits on.
+void Dist2Rows(const RowMatrix& points, const int* rows, int count, const double* q, int k,
+               double* out) {
+  int j = 0;
+  for (; j + 4 <= count; j += 4) {
+    const double* a0 = points.row(rows[j]).data();
+    const double* a1 = points.row(rows[j + 1]).data();
+    const double* a2 = points.row(rows[j + 2]).data();
+    const double* a3 = points.row(rows[j + 3]).data();
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (int i = 0; i < k; ++i) {
+      const double d0 = a0[i] - q[i], d1 = a1[i] - q[i], d2 = a2[i] - q[i], d3 = a3[i] - q[i];
+      s0 += d0 * d0;
+      s1 += d1 * d1;
+      s2 += d2 * d2;
+      s3 += d3 * d3;
+    }
+    out[j] = s0, out[j + 1] = s1, out[j + 2] = s2, out[j + 3] = s3;
+  }
+  for (; j < count; ++j) out[j] = Dist2(points.row(rows[j]).data(), q, k);
+}
+
 }  // namespace
 
 SpectralSearch::SpectralSearch(RowMatrix points, const Eigen::MatrixXi& F,
@@ -97,31 +121,36 @@ std::vector<int> SpectralSearch::Nearest(const RowMatrix& queries, const TargetI
   std::vector<int> out(static_cast<size_t>(m));
   auto work = [&](Eigen::Index begin, Eigen::Index end) {
     std::vector<uint32_t> idx(want);
-    std::vector<double> d2(want);
+    std::vector<double> d2(want), full;
+    std::vector<int> rows;
     for (Eigen::Index q = begin; q < end; ++q) {
       const double* qp = queries.row(q).data();
       const size_t found = tree.knnSearch(qp, want, idx.data(), d2.data());
-      int best = targets[idx[0]];
-      double bd = Dist2(points_.row(best).data(), qp, k);
-      for (size_t c = 1; c < found; ++c) {
-        const int v = targets[idx[c]];
-        const double d = Dist2(points_.row(v).data(), qp, k);
-        if (d < bd) bd = d, best = v;
-      }
-      // Descend on the graph within the allowed targets.
+      // Re-rank the candidates by the full distance (the first of equals wins).
+      rows.resize(found);
+      for (size_t c = 0; c < found; ++c) rows[c] = targets[idx[c]];
+      full.resize(found);
+      Dist2Rows(points_, rows.data(), static_cast<int>(found), qp, k, full.data());
+      int best = rows[0];
+      double bd = full[0];
+      for (size_t c = 1; c < found; ++c)
+        if (full[c] < bd) bd = full[c], best = rows[c];
+      // Descend on the graph within the allowed targets: the neighbours of `at` in
+      // order, each one taken when it improves on the best so far.
       for (bool moved = true; moved;) {
         moved = false;
         const int at = best;
-        for (int e = graph_.offset[at]; e < graph_.offset[at + 1]; ++e) {
-          const int w = graph_.nbr[e];
-          if (!allowed[w]) continue;
-          const double d = Dist2(points_.row(w).data(), qp, k);
-          if (d < bd) {
-            bd = d;
-            best = w;
+        rows.clear();
+        for (int e = graph_.offset[at]; e < graph_.offset[at + 1]; ++e)
+          if (allowed[graph_.nbr[e]]) rows.push_back(graph_.nbr[e]);
+        if (full.size() < rows.size()) full.resize(rows.size());
+        Dist2Rows(points_, rows.data(), static_cast<int>(rows.size()), qp, k, full.data());
+        for (size_t c = 0; c < rows.size(); ++c)
+          if (full[c] < bd) {
+            bd = full[c];
+            best = rows[c];
             moved = true;
           }
-        }
       }
       out[static_cast<size_t>(q)] = best;
     }

@@ -13,8 +13,9 @@
 // distance decreases. Exact kd-trees degrade to brute force in k = 100
 // dimensions (seconds per 10^4 vertices); this is ~100x faster and agrees with
 // brute force on all but a small fraction of vertices, where it returns a
-// neighbour of the exact answer (measured when it was written; no test compares it
-// with brute force: tests/pipeline_test.cpp checks the maps it returns).
+// neighbour of the exact answer (tests/pipeline_test.cpp, ConvertMap.*: over 97% the
+// same vertex as brute force on the animal, and every answer a local minimum of the
+// full distance along mesh edges).
 // The ZoomOut refinement of C2 before it is in zoomout.h.
 #pragma once
 
