@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 #include "pcofm/error.h"
 #include "pcofm/fmap/convert_map.h"
@@ -118,6 +120,16 @@ struct SymmetryDetector::Shared {
   Eigen::MatrixXd hks, wks;  // n x 10, n x 100
   double eps_sdf = 0;
   SharedTimes times;
+  // ElectorsVoting's distance fields, kept for the next call: the candidates of step
+  // 2.1 depend only on the vertices the hypothesis' disks cover, so the competing
+  // hypotheses usually ask for the same list. Reused only for exactly that list (the
+  // fields are then the very values DistanceMatrix returned for it).
+  struct VotingFields {
+    std::vector<int> candidates;
+    std::vector<Eigen::VectorXd> fields;
+  };
+  mutable std::mutex voting_mutex;
+  mutable std::shared_ptr<const VotingFields> voting_fields;
 };
 
 SymmetryDetector::SymmetryDetector(const PreparedShape* shape, DetectOptions options,
@@ -296,9 +308,25 @@ VotedConstraints SymmetryDetector::ElectorsVoting(const std::vector<ElectorGroup
     for (int v : r.target.vertices) excluded[v] = true;
   }
   const std::vector<int> cand = VotingCandidates(ctx.V, ctx.F, ctx.wks, excluded, D, o.candidates);
-  const Eigen::MatrixXd dc = ctx.heat->DistanceMatrix(cand);
-  std::vector<Eigen::VectorXd> fields(cand.size());
-  for (size_t i = 0; i < cand.size(); ++i) fields[i] = dc.col(static_cast<Eigen::Index>(i));
+  std::shared_ptr<const Shared::VotingFields> kept;
+  {
+    const std::lock_guard<std::mutex> lock(shared_->voting_mutex);
+    kept = shared_->voting_fields;
+  }
+  if (kept == nullptr || kept->candidates != cand) {
+    auto computed = std::make_shared<Shared::VotingFields>();
+    computed->candidates = cand;
+    {
+      const Eigen::MatrixXd dc = ctx.heat->DistanceMatrix(cand);
+      computed->fields.resize(cand.size());
+      for (size_t i = 0; i < cand.size(); ++i)
+        computed->fields[i] = dc.col(static_cast<Eigen::Index>(i));
+    }
+    kept = std::move(computed);
+    const std::lock_guard<std::mutex> lock(shared_->voting_mutex);
+    shared_->voting_fields = kept;
+  }
+  const std::vector<Eigen::VectorXd>& fields = kept->fields;
   VotedConstraints voted;
   voted.pairs = pcofm::ElectorsVoting(
       cand, [&](int i) -> const Eigen::VectorXd& { return fields[i]; }, electors, ctx.wks, D,

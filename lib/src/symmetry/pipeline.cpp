@@ -151,8 +151,7 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 namespace {
 
 // A candidate's map C2 cannot beat prune_below: the upper bound of its confidence,
-// estimated on a sample of faces, is below it. Then *result is marked pruned and gets
-// the estimates.
+// estimated on a sample of faces, is below it. Then *result gets the estimates.
 bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2,
            const std::vector<RegionPair>& reliable, double prune_below, SymmetryResult* result) {
   const SampledVerification sampled = d.EstimateVerification(C2, reliable);
@@ -161,7 +160,6 @@ bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2,
   result->involution_rate = sampled.estimate.involution_rate;
   result->distortion = sampled.estimate.distortion;
   result->orientation_reversal = sampled.estimate.orientation_reversal;
-  result->pruned = true;
   return true;
 }
 
@@ -172,11 +170,11 @@ bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2,
 // fallback_start: the fallback's C if the path gets there (default: FallbackStart).
 // prune_below > 0: the confidence to beat. The candidate's confidence is first estimated
 // on a sample (EstimateVerification); if even its upper bound is below prune_below, the
-// run ends there, before ConvertMap, with an empty vertex map (pruned).
+// run ends there, before ConvertMap, with an empty vertex map, and *pruned is set.
 SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
                                const std::vector<SymmetricPairs>& hypotheses, double pairs_seconds,
                                const Eigen::MatrixXd* fallback_start = nullptr,
-                               double prune_below = 0) {
+                               double prune_below = 0, bool* pruned = nullptr) {
   const PreparedShape& ctx = d.shape();
   const DetectOptions& o = d.options();
   SymmetryResult result;
@@ -267,10 +265,12 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   }
   result.C2 = C2;
 
+  if (pruned != nullptr) *pruned = false;
   if (prune_below > 0) {
-    const bool pruned = Prune(d, C2, reliable, prune_below, &result);
+    const bool cut = Prune(d, C2, reliable, prune_below, &result);
     clock.End("estimate_verification");
-    if (pruned) {
+    if (cut) {
+      if (pruned != nullptr) *pruned = true;
       result.timings.push_back({"total", Seconds(t_total)});
       return result;
     }
@@ -372,10 +372,20 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   const SymmetryDetector d = d0.WithOptions(wide);
   std::vector<SymmetryResult> found;
   std::vector<std::string> sources;
+  std::vector<char> pruned;  // per found: estimated only (no vertex map), cannot win
   found.push_back(std::move(chosen));
   sources.push_back(found[0].path + ":chosen");
+  pruned.push_back(0);
   const SymmetricPairs P1 = d.EstablishPairs();
   const std::vector<SymmetricPairs> hypotheses = Hypotheses(d, P1);
+  // Runs one candidate to the end (or until it is pruned below `below`).
+  auto run = [&](const std::vector<SymmetricPairs>& pairs, const Eigen::MatrixXd* start,
+                 double below, std::string source) {
+    bool cut = false;
+    found.push_back(DetectFromPairs(d, P1, pairs, 0.0, start, below, &cut));
+    sources.push_back(std::move(source));
+    pruned.push_back(cut ? 1 : 0);
+  };
   // Pruned early: every candidate is scored on the leading block of the basis (as
   // num_hypotheses does), and only the m + 1 best run to the end.
   std::vector<std::pair<double, size_t>> scored;
@@ -399,7 +409,7 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   auto competes = [&](size_t i) {
     const SymmetryResult& r = found[i];
     if (i == 0) return true;
-    if (r.pruned) return false;
+    if (pruned[i]) return false;
     const double stationary = Agreement(ctx, r.vertex_map, {});
     return r.orientation_reversal >= 0.5 && stationary >= kMinStationary && stationary < 0.5;
   };
@@ -421,14 +431,12 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   for (const auto& [score, i] : scored) {
     if (done()) break;
     if (i == 0 && skip_pairs_0 && !P1.pairs.empty()) continue;
-    found.push_back(DetectFromPairs(d, P1, {hypotheses[i]}, 0.0, nullptr, prune_below()));
-    sources.push_back("pairs:" + std::to_string(i));
+    run({hypotheses[i]}, nullptr, prune_below(), "pairs:" + std::to_string(i));
   }
   if (o.use_fallback && !done()) {
     const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(std::min(kStarts, m), nullptr);
     for (size_t i = skip_start_0 ? 1 : 0; i < starts.size() && !done(); ++i) {
-      found.push_back(DetectFromPairs(d, P1, {}, 0.0, &starts[i], prune_below()));
-      sources.push_back("fallback:" + std::to_string(i));
+      run({}, &starts[i], prune_below(), "fallback:" + std::to_string(i));
     }
   }
   std::vector<size_t> order(found.size());
@@ -453,8 +461,7 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   best.timings = std::move(timings);
   best.symmetries = std::move(list);
   best.candidates_tried = static_cast<int>(found.size());
-  best.candidates_pruned = static_cast<int>(
-      std::count_if(found.begin(), found.end(), [](const SymmetryResult& r) { return r.pruned; }));
+  best.candidates_pruned = static_cast<int>(std::count(pruned.begin(), pruned.end(), 1));
   best.winner = sources[kept[0]];
   auto total = std::find_if(best.timings.begin(), best.timings.end(),
                             [](const StageTime& s) { return s.name == "total"; });

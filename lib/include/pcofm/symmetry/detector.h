@@ -97,7 +97,9 @@ class SymmetryDetector {
   std::vector<ElectorGroup> SelectElectors(const Eigen::MatrixXd& C1,
                                            const InitialConstraints& constraints) const;
   // 2.1-2.2: WKS-extremum candidates outside the disks vote (ElectorsVoting); the pairs
-  // that win become fixed disks.
+  // that win become fixed disks. The candidates' heat-method distance fields (#V x
+  // about 40 doubles) are kept by the detector and its WithOptions copies, and reused
+  // when a later call has exactly the same candidates (competing hypotheses usually do).
   VotedConstraints ElectorsVoting(const std::vector<ElectorGroup>& electors,
                                   const InitialConstraints& constraints) const;
   // 2.3: C2, the solve of MakeProblem(constraints, &voted) from C1.

@@ -320,12 +320,10 @@ struct SymmetryResult {
   // returned; 0 and "" otherwise.
   int candidates_tried = 0;
   // Of those, how many were pruned: with one answer wanted, a candidate whose
-  // confidence, estimated on a sample of faces before its full vertex map, is more than
-  // 0.1 below the best map so far is not converted (it cannot win).
+  // confidence, estimated on a sample of faces before its full vertex map, cannot reach
+  // the best map so far even at its upper bound (SymmetryDetector::EstimateVerification)
+  // is not converted.
   int candidates_pruned = 0;
-  // This result is such a pruned candidate: no vertex map; confidence and the
-  // verification measures are the estimates (internal to the candidate search).
-  bool pruned = false;
   std::string winner;
   std::vector<StageTime> timings;
   std::vector<SolveRecord> solves;      // in the order they ran
