@@ -158,6 +158,22 @@ TEST(SymmetryDetector, SampledConversionAndVerificationAgreeWithTheFullOnes) {
   EXPECT_THROW(
       VerifyMapOnSample(shape.V, shape.F, shape.agd, shape.max_geodesic_distance, holes, {0}),
       Error);
+
+  // The detector keeps its last conversion's search structures: conversions with other
+  // regions, other sizes and a copy's options in between still give the free
+  // function's maps.
+  EXPECT_EQ(T, ConvertMap(C2, shape.basis, shape.F, c.regions));
+  const std::vector<RegionPair> fewer(c.regions.begin(), c.regions.begin() + 1);
+  EXPECT_EQ(d.ConvertMap(C2, fewer), ConvertMap(C2, shape.basis, shape.F, fewer));
+  const Eigen::MatrixXd C10 = C2.topLeftCorner(10, 10);
+  EXPECT_EQ(d.ConvertMap(C10, {}), ConvertMap(C10, shape.basis, shape.F, {}));
+  DetectOptions whole = o;
+  whole.restrict_to_parts = false;
+  ConvertMapOptions unrestricted;
+  unrestricted.restrict_to_parts = false;
+  EXPECT_EQ(d.WithOptions(whole).ConvertMap(C2, c.regions),
+            ConvertMap(C2, shape.basis, shape.F, c.regions, unrestricted));
+  EXPECT_EQ(d.ConvertMap(C2, c.regions), T);
 }
 
 TEST(SymmetryDetector, DefaultScriptIsTheStagesInOrder) {

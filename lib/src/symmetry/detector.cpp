@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 
+#include "fmap/map_conversion.h"
 #include "pcofm/error.h"
 #include "pcofm/fmap/convert_map.h"
 #include "pcofm/fmap/pointwise_map.h"
@@ -130,6 +131,9 @@ struct SymmetryDetector::Shared {
   };
   mutable std::mutex voting_mutex;
   mutable std::shared_ptr<const VotingFields> voting_fields;
+  // ConvertMap's search structures (fmap/map_conversion.h), the last built.
+  mutable std::mutex conversion_mutex;
+  mutable std::shared_ptr<const internal::MapConversion> conversion;
 };
 
 SymmetryDetector::SymmetryDetector(const PreparedShape* shape, DetectOptions options,
@@ -444,12 +448,34 @@ Eigen::MatrixXd SymmetryDetector::RefineZoomOut(const Eigen::MatrixXd& C) const 
   return SampledZoomOut(C.topLeftCorner(k0, k0), shape_->basis, k, ZoomOutOptionsOf(options_));
 }
 
-std::vector<int> SymmetryDetector::ConvertMap(const Eigen::MatrixXd& C,
-                                              const std::vector<RegionPair>& regions) const {
+std::shared_ptr<const internal::MapConversion> SymmetryDetector::Conversion(
+    int k, const std::vector<RegionPair>& regions) const {
+  std::shared_ptr<const internal::MapConversion> last;
+  {
+    const std::lock_guard<std::mutex> lock(shared_->conversion_mutex);
+    last = shared_->conversion;
+  }
+  if (last != nullptr && last->k() == k &&
+      last->restrict_to_parts() == options_.restrict_to_parts &&
+      internal::SameSearchRegions(last->regions(), regions))
+    return last;
   ConvertMapOptions co;
   co.restrict_to_parts = options_.restrict_to_parts;
   co.num_threads = options_.num_threads;
-  return pcofm::ConvertMap(C, shape_->basis, shape_->F, regions, co);
+  auto search = last != nullptr && last->k() == k
+                    ? last->search()
+                    : internal::MakeSpectralSearch(shape_->basis, k, shape_->F, co);
+  auto built = std::make_shared<const internal::MapConversion>(std::move(search), regions,
+                                                               options_.restrict_to_parts);
+  const std::lock_guard<std::mutex> lock(shared_->conversion_mutex);
+  shared_->conversion = built;
+  return built;
+}
+
+std::vector<int> SymmetryDetector::ConvertMap(const Eigen::MatrixXd& C,
+                                              const std::vector<RegionPair>& regions) const {
+  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
+  return Conversion(static_cast<int>(C.rows()), regions)->Convert(C, {}, false);
 }
 
 MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
@@ -478,11 +504,11 @@ SampledVerification SymmetryDetector::EstimateVerification(const Eigen::MatrixXd
     z ^= z >> 31;
     if (all || z < threshold) faces.push_back(static_cast<int>(f));
   }
-  ConvertMapOptions co;
-  co.restrict_to_parts = options_.restrict_to_parts;
-  co.num_threads = options_.num_threads;
-  const std::vector<int> T = pcofm::ConvertMapAt(C, shape_->basis, ctx.F, regions,
-                                                 SampleVertices(ctx.F, ctx.agd, faces), true, co);
+  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
+  std::vector<char> wanted(static_cast<size_t>(ctx.V.rows()), 0);
+  for (int v : SampleVertices(ctx.F, ctx.agd, faces)) wanted[static_cast<size_t>(v)] = 1;
+  const std::vector<int> T =
+      Conversion(static_cast<int>(C.rows()), regions)->Convert(C, std::move(wanted), true);
   return VerifyMapOnSample(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, faces,
                            options_.min_confidence);
 }

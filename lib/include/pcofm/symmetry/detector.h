@@ -43,6 +43,10 @@
 
 namespace pcofm {
 
+namespace internal {
+class MapConversion;
+}  // namespace internal
+
 // Step 1.3 for one set of symmetric pairs: the reliable parts and their columns.
 struct InitialConstraints {
   std::vector<std::pair<int, int>> pairs;  // P1: (a, b), a != b
@@ -116,7 +120,10 @@ class SymmetryDetector {
   // ZoomOut of the leading zoomout_start_k block of C up to basis.k (refine_zoomout).
   Eigen::MatrixXd RefineZoomOut(const Eigen::MatrixXd& C) const;
   // 3.1: the vertex map of C; with restrict_to_parts, the vertices of a region search
-  // the partner region only.
+  // the partner region only. The search structures (the embedding's row-major copy,
+  // #V x k doubles, and one kd-tree per region run) are kept by the detector and its
+  // WithOptions copies for the next conversion, or EstimateVerification, with the same
+  // k and regions; the maps are pcofm::ConvertMap's.
   std::vector<int> ConvertMap(const Eigen::MatrixXd& C,
                               const std::vector<RegionPair>& regions) const;
   // The self-check of T (map_verification.h) on this shape.
@@ -143,6 +150,10 @@ class SymmetryDetector {
   struct Shared;
   SymmetryDetector(const PreparedShape* shape, DetectOptions options,
                    std::shared_ptr<const Shared> shared);
+  // ConvertMap's search structures for k and the regions: the last ones built are kept
+  // (and shared with the WithOptions copies) for the next conversion that needs the same.
+  std::shared_ptr<const internal::MapConversion> Conversion(
+      int k, const std::vector<RegionPair>& regions) const;
 
   const PreparedShape* shape_;
   DetectOptions options_;
