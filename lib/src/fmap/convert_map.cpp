@@ -13,6 +13,11 @@ namespace pcofm {
 
 namespace internal {
 
+int SquareSize(const Eigen::MatrixXd& C) {
+  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
+  return static_cast<int>(C.rows());
+}
+
 std::shared_ptr<const SpectralSearch> MakeSpectralSearch(const Eigenbasis& basis, int k,
                                                          const Eigen::MatrixXi& F,
                                                          const ConvertMapOptions& options) {
@@ -82,12 +87,11 @@ std::vector<int> MapConversion::Convert(const Eigen::MatrixXd& C, std::vector<ch
   const Eigen::MatrixXd Ct = C.transpose();
   std::vector<int> T(n, -1);
   std::vector<int> sources;
-  auto run = [&](const Run& r, const std::vector<int>& candidates,
-                 const SpectralSearch::TargetIndex* index) {
+  auto run = [&](const std::vector<int>& candidates, const SpectralSearch::TargetIndex& index) {
     sources.clear();
     for (int v : candidates)
       if (wanted.empty() || wanted[v]) sources.push_back(v);
-    if (sources.empty() || r.targets.empty()) return;
+    if (sources.empty()) return;
     // The queries (Phi C^T)(sources, :), by blocks of gathered rows: no #V x k copy.
     const Eigen::Index m = static_cast<Eigen::Index>(sources.size());
     RowMatrix q(m, k), block;
@@ -98,21 +102,17 @@ std::vector<int> MapConversion::Convert(const Eigen::MatrixXd& C, std::vector<ch
       for (Eigen::Index i = 0; i < rows; ++i) block.row(i) = Phi.row(sources[b + i]);
       q.middleRows(b, rows).noalias() = block * Ct;
     }
-    const std::vector<int> found = search_->Nearest(q, *index);
+    const std::vector<int> found = search_->Nearest(q, index);
     for (size_t i = 0; i < sources.size(); ++i) T[sources[i]] = found[i];
   };
   auto pass = [&] {
     for (const Run& r : runs_)
-      if (r.indexed) run(r, r.sources, &r.index);
+      if (r.indexed) run(r.sources, r.index);
     std::vector<int> unassigned;
     for (int v = 0; v < n; ++v)
       if (T[v] < 0 && (wanted.empty() || wanted[v])) unassigned.push_back(v);
     if (unassigned.empty()) return;
-    std::vector<int> all(n);
-    std::iota(all.begin(), all.end(), 0);
-    const Run left{{}, all, {}, false};
-    const SpectralSearch::TargetIndex index = search_->Index(all);
-    run(left, unassigned, &index);
+    run(unassigned, search_->Index({}));  // every vertex a target
   };
   pass();
   if (images && !wanted.empty()) {
@@ -141,16 +141,20 @@ std::vector<char> Wanted(Eigen::Index n, const std::vector<int>& vertices) {
   return wanted;
 }
 
+internal::MapConversion Conversion(const Eigen::MatrixXd& C, const Eigenbasis& basis,
+                                   const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
+                                   const ConvertMapOptions& options) {
+  return internal::MapConversion(
+      internal::MakeSpectralSearch(basis, internal::SquareSize(C), F, options), regions,
+      options.restrict_to_parts);
+}
+
 }  // namespace
 
 std::vector<int> ConvertMap(const Eigen::MatrixXd& C, const Eigenbasis& basis,
                             const Eigen::MatrixXi& F, const std::vector<RegionPair>& regions,
                             const ConvertMapOptions& options) {
-  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
-  const internal::MapConversion conversion(
-      internal::MakeSpectralSearch(basis, static_cast<int>(C.rows()), F, options), regions,
-      options.restrict_to_parts);
-  return conversion.Convert(C, {}, false);
+  return Conversion(C, basis, F, regions, options).Convert(C, {}, false);
 }
 
 std::vector<int> ConvertMapAt(const Eigen::MatrixXd& C, const Eigenbasis& basis,
@@ -160,11 +164,7 @@ std::vector<int> ConvertMapAt(const Eigen::MatrixXd& C, const Eigenbasis& basis,
   const Eigen::Index n = basis.eigenvectors.rows();
   std::vector<char> wanted = Wanted(n, vertices);
   if (vertices.empty()) return std::vector<int>(static_cast<size_t>(n), -1);
-  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
-  const internal::MapConversion conversion(
-      internal::MakeSpectralSearch(basis, static_cast<int>(C.rows()), F, options), regions,
-      options.restrict_to_parts);
-  return conversion.Convert(C, std::move(wanted), with_images);
+  return Conversion(C, basis, F, regions, options).Convert(C, std::move(wanted), with_images);
 }
 
 }  // namespace pcofm

@@ -26,6 +26,9 @@
 
 namespace pcofm::internal {
 
+// C's size k. \throw pcofm::Error("C", ...) unless C is square.
+int SquareSize(const Eigen::MatrixXd& C);
+
 // The search over basis.eigenvectors' first k columns (k <= basis.k()).
 std::shared_ptr<const SpectralSearch> MakeSpectralSearch(const Eigenbasis& basis, int k,
                                                          const Eigen::MatrixXi& F,

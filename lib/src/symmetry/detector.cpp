@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <mutex>
 
 #include "fmap/map_conversion.h"
 #include "pcofm/error.h"
@@ -129,10 +128,9 @@ struct SymmetryDetector::Shared {
     std::vector<int> candidates;
     std::vector<Eigen::VectorXd> fields;
   };
-  mutable std::mutex voting_mutex;
+  // Both read and replaced with std::atomic_load / std::atomic_store.
   mutable std::shared_ptr<const VotingFields> voting_fields;
   // ConvertMap's search structures (fmap/map_conversion.h), the last built.
-  mutable std::mutex conversion_mutex;
   mutable std::shared_ptr<const internal::MapConversion> conversion;
 };
 
@@ -312,11 +310,7 @@ VotedConstraints SymmetryDetector::ElectorsVoting(const std::vector<ElectorGroup
     for (int v : r.target.vertices) excluded[v] = true;
   }
   const std::vector<int> cand = VotingCandidates(ctx.V, ctx.F, ctx.wks, excluded, D, o.candidates);
-  std::shared_ptr<const Shared::VotingFields> kept;
-  {
-    const std::lock_guard<std::mutex> lock(shared_->voting_mutex);
-    kept = shared_->voting_fields;
-  }
+  std::shared_ptr<const Shared::VotingFields> kept = std::atomic_load(&shared_->voting_fields);
   if (kept == nullptr || kept->candidates != cand) {
     auto computed = std::make_shared<Shared::VotingFields>();
     computed->candidates = cand;
@@ -327,8 +321,7 @@ VotedConstraints SymmetryDetector::ElectorsVoting(const std::vector<ElectorGroup
         computed->fields[i] = dc.col(static_cast<Eigen::Index>(i));
     }
     kept = std::move(computed);
-    const std::lock_guard<std::mutex> lock(shared_->voting_mutex);
-    shared_->voting_fields = kept;
+    std::atomic_store(&shared_->voting_fields, kept);
   }
   const std::vector<Eigen::VectorXd>& fields = kept->fields;
   VotedConstraints voted;
@@ -450,11 +443,8 @@ Eigen::MatrixXd SymmetryDetector::RefineZoomOut(const Eigen::MatrixXd& C) const 
 
 std::shared_ptr<const internal::MapConversion> SymmetryDetector::Conversion(
     int k, const std::vector<RegionPair>& regions) const {
-  std::shared_ptr<const internal::MapConversion> last;
-  {
-    const std::lock_guard<std::mutex> lock(shared_->conversion_mutex);
-    last = shared_->conversion;
-  }
+  const std::shared_ptr<const internal::MapConversion> last =
+      std::atomic_load(&shared_->conversion);
   if (last != nullptr && last->k() == k &&
       last->restrict_to_parts() == options_.restrict_to_parts &&
       internal::SameSearchRegions(last->regions(), regions))
@@ -467,15 +457,13 @@ std::shared_ptr<const internal::MapConversion> SymmetryDetector::Conversion(
                     : internal::MakeSpectralSearch(shape_->basis, k, shape_->F, co);
   auto built = std::make_shared<const internal::MapConversion>(std::move(search), regions,
                                                                options_.restrict_to_parts);
-  const std::lock_guard<std::mutex> lock(shared_->conversion_mutex);
-  shared_->conversion = built;
+  std::atomic_store(&shared_->conversion, built);
   return built;
 }
 
 std::vector<int> SymmetryDetector::ConvertMap(const Eigen::MatrixXd& C,
                                               const std::vector<RegionPair>& regions) const {
-  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
-  return Conversion(static_cast<int>(C.rows()), regions)->Convert(C, {}, false);
+  return Conversion(internal::SquareSize(C), regions)->Convert(C, {}, false);
 }
 
 MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
@@ -504,11 +492,10 @@ SampledVerification SymmetryDetector::EstimateVerification(const Eigen::MatrixXd
     z ^= z >> 31;
     if (all || z < threshold) faces.push_back(static_cast<int>(f));
   }
-  if (C.cols() != C.rows()) throw Error("C", "must be square and at most the basis size");
+  const int k = internal::SquareSize(C);
   std::vector<char> wanted(static_cast<size_t>(ctx.V.rows()), 0);
   for (int v : SampleVertices(ctx.F, ctx.agd, faces)) wanted[static_cast<size_t>(v)] = 1;
-  const std::vector<int> T =
-      Conversion(static_cast<int>(C.rows()), regions)->Convert(C, std::move(wanted), true);
+  const std::vector<int> T = Conversion(k, regions)->Convert(C, std::move(wanted), true);
   return VerifyMapOnSample(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, faces,
                            options_.min_confidence);
 }
