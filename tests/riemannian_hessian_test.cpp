@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "pcofm/error.h"
 #include "pcofm/fmap/derivative_check.h"
@@ -66,9 +67,14 @@ class BrokenTerm : public FunctionalMapTerm {
   int k_;
 };
 
-// Descriptor + region + Laplacian + two block-confined operator terms (Y = -X, as the
-// orientation terms), the pipeline's mix at small k.
-FunctionalMapProblem PipelineLikeProblem(int k, std::mt19937& rng) {
+// The operator terms' X and Y: a general X with Y = -X; the pipeline's orientation
+// terms (X skew, Y = -X); a symmetric X with Y = X (the one-product forms).
+enum class Operators { kGeneral, kSkew, kSymmetric };
+
+// Descriptor + region + Laplacian + two block-confined operator terms, the pipeline's
+// mix at small k.
+FunctionalMapProblem PipelineLikeProblem(int k, std::mt19937& rng,
+                                         Operators operators = Operators::kGeneral) {
   FunctionalMapProblem p(k);
   const Eigen::MatrixXd A = Gaussian(k, 3 * k, rng);
   p.AddDescriptorTerm("descriptors", A,
@@ -80,8 +86,13 @@ FunctionalMapProblem PipelineLikeProblem(int k, std::mt19937& rng) {
   const int m = k / 2;
   for (int t = 0; t < 2; ++t) {
     Eigen::MatrixXd X = Eigen::MatrixXd::Zero(k, k);
-    X.topLeftCorner(m, m) = Gaussian(m, m, rng);
-    p.AddOperatorCommutativity("orientation_" + std::to_string(t), X, -X, 2.0);
+    const Eigen::MatrixXd G = Gaussian(m, m, rng);
+    X.topLeftCorner(m, m) = operators == Operators::kSkew ? Eigen::MatrixXd(G - G.transpose())
+                            : operators == Operators::kSymmetric
+                                ? Eigen::MatrixXd(G + G.transpose())
+                                : G;
+    const Eigen::MatrixXd Y = operators == Operators::kSymmetric ? X : Eigen::MatrixXd(-X);
+    p.AddOperatorCommutativity("orientation_" + std::to_string(t), X, Y, 2.0);
   }
   return p;
 }
@@ -157,6 +168,73 @@ TEST(RiemannianDerivatives, HessianMatchesFiniteDifferencesAndTheReferenceInBoth
       EXPECT_LT((H - reference).norm(), 1e-10 * reference.norm());
     }
   }
+}
+
+TEST(RiemannianDerivatives, OneProductOperatorFormsMatchTheReference) {
+  std::mt19937 rng(12);
+  const int k = 12;
+  for (Operators operators : {Operators::kSkew, Operators::kSymmetric}) {
+    const FunctionalMapProblem p = PipelineLikeProblem(k, rng, operators);
+    RiemannianDerivatives model(p);
+    for (int det : {+1, -1}) {
+      const Eigen::MatrixXd C = RandomOrthogonal(k, det, rng);
+      model.SetPoint(C);
+      const Eigen::MatrixXd Omega = RandomSkew(k, rng);
+      const Eigen::MatrixXd H = model.HessianProduct(Omega);
+      const Eigen::MatrixXd reference = ReferenceHessian(p, C, Omega);
+      EXPECT_LT((H - reference).norm(), 1e-10 * reference.norm());
+      EXPECT_LT((H - NumericHessian(model, C, Omega)).norm(), 1e-6 * reference.norm());
+    }
+  }
+}
+
+// B(ab, cd) = <Omega_ab, H(Omega_cd)>, Omega_ab = V (E_ab - E_ba) V^T / sqrt 2, for the
+// pairs of a subset of V's columns, entry by entry against Hessian products.
+TEST(RiemannianDerivatives, FlatBlockIsTheHessianOnTheChosenRotations) {
+  std::mt19937 rng(13);
+  const int k = 10;
+  const std::vector<int> idx = {1, 3, 4, 8, 9};
+  const int n = static_cast<int>(idx.size());
+  for (Operators operators : {Operators::kGeneral, Operators::kSkew, Operators::kSymmetric}) {
+    const FunctionalMapProblem p = PipelineLikeProblem(k, rng, operators);
+    RiemannianDerivatives model(p);
+    for (int det : {+1, -1}) {
+      model.SetPoint(RandomOrthogonal(k, det, rng));
+      const Eigen::MatrixXd V = RandomOrthogonal(k, 1, rng);
+      Eigen::MatrixXd B;
+      ASSERT_TRUE(model.HessianBlock(V, idx, &B));
+      ASSERT_EQ(B.rows(), n * (n - 1) / 2);
+      ASSERT_EQ(B.cols(), B.rows());
+      std::vector<Eigen::MatrixXd> basis;
+      for (int a = 0; a < n; ++a) {
+        for (int b = a + 1; b < n; ++b) {
+          Eigen::MatrixXd E = Eigen::MatrixXd::Zero(k, k);
+          E(idx[a], idx[b]) = M_SQRT1_2;
+          E(idx[b], idx[a]) = -M_SQRT1_2;
+          basis.push_back(V * E * V.transpose());
+        }
+      }
+      for (size_t j = 0; j < basis.size(); ++j) {
+        const Eigen::MatrixXd H = model.HessianProduct(basis[j]);
+        for (size_t i = 0; i < basis.size(); ++i) {
+          const double exact = Inner(basis[i], H);
+          EXPECT_NEAR(B(i, j), exact, 1e-10 * (std::abs(exact) + 1.0)) << i << ", " << j;
+        }
+      }
+    }
+  }
+}
+
+TEST(RiemannianDerivatives, NoFlatBlockWithoutAClosedForm) {
+  std::mt19937 rng(14);
+  const int k = 8;
+  FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  p.AddTerm("quartic", std::make_shared<QuarticTerm>(Gaussian(k, k, rng), true), 0.7);
+  RiemannianDerivatives model(p);
+  model.SetPoint(RandomOrthogonal(k, 1, rng));
+  Eigen::MatrixXd B = Eigen::MatrixXd::Constant(2, 2, 7.0);
+  EXPECT_FALSE(model.HessianBlock(Eigen::MatrixXd::Identity(k, k), {0, 1, 2}, &B));
+  EXPECT_EQ(B, Eigen::MatrixXd::Constant(2, 2, 7.0));  // untouched
 }
 
 TEST(RiemannianDerivatives, HessianIsSelfAdjointOnTheTangentSpace) {

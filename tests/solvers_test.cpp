@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <random>
 
@@ -385,6 +386,50 @@ TEST(RiemannianTrustRegion, PreconditionerSavesInnerIterations) {
   EXPECT_TRUE(plain.converged && diagonal.converged);
   EXPECT_NEAR(plain.objective, diagonal.objective, 1e-9 * std::abs(plain.objective));
   EXPECT_LT(diagonal.hessian_products, plain.hessian_products);
+}
+
+// A flat block over every rotation is the exact Hessian where it is built: from a start
+// near a minimum, the first truncated-CG run is a Newton step (one CG step with the
+// exact inverse), and the gradient falls quadratically; the diagonal preconditioner's
+// first run stops at the residual kappa asks for.
+TEST(RiemannianTrustRegion, FlatBlockOverEveryRotationIsANewtonStep) {
+  std::mt19937 rng(24);
+  const int k = 24;
+  FunctionalMapProblem p = MakeIllConditionedProblem(k, rng);
+  // Strong orientation-like terms (X skew, Y = -X): a Hessian far from diagonal in any
+  // eigenbasis of S.
+  for (int t = 0; t < 2; ++t) {
+    const Eigen::MatrixXd G = Gaussian(k, k, rng);
+    p.AddOperatorCommutativity("strong_" + std::to_string(t), G - G.transpose(), G.transpose() - G,
+                               5.0);
+  }
+  SolverOptions options;
+  options.solver = SolverType::kRiemannianTrustRegion;
+  const SolverResult minimum = OptimizeMap(p, options);
+  ASSERT_TRUE(minimum.converged);
+  const OrthogonalGroupManifold manifold(k);
+  Eigen::MatrixXd S = 1e-2 * Gaussian(k, k, rng);
+  S = 0.5 * (S - S.transpose()).eval();
+  const Eigen::MatrixXd start =
+      minimum.C * Eigen::MatrixXd(manifold.Retract(OrthogonalGroupManifold::RowMatrix(S)));
+  options.trace = true;
+  options.trust_region.precondition_below = 2.0;  // from the start
+  const SolverResult diagonal = OptimizeMap(p, options, start);
+  options.trust_region.preconditioner = Preconditioner::kEigenbasisBlock;
+  options.trust_region.block_threshold = 1.0;
+  options.trust_region.block_size = k;
+  options.trust_region.block_below = 2.0;
+  const SolverResult block = OptimizeMap(p, options, start);
+  for (const SolverResult* r : {&diagonal, &block}) {
+    EXPECT_TRUE(r->converged);
+    EXPECT_LE(r->gradient_norm, options.gradient_tolerance);
+    EXPECT_NEAR(r->objective, minimum.objective, 1e-10 * std::abs(minimum.objective));
+    ASSERT_GE(r->trace.size(), 2u);
+  }
+  std::cerr << "after the first step: gradient x " << block.trace[1].gradient_norm << " (block), x "
+            << diagonal.trace[1].gradient_norm << " (diagonal)\n";
+  EXPECT_LT(block.trace[1].gradient_norm, 2e-2);
+  EXPECT_GT(diagonal.trace[1].gradient_norm, 0.1);
 }
 
 // f = ||C - P||^2 / 2 on O(k) without a Hessian product: the finite-difference fallback.

@@ -1,8 +1,10 @@
 #include "pcofm/fmap/riemannian_hessian.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "pcofm/error.h"
 
@@ -42,20 +44,15 @@ RiemannianDerivatives::RiemannianDerivatives(const FunctionalMapProblem& problem
       W_spectra += probe.W;
       continue;
     }
-    Term term{t.name,   t.term.get(),
-              t.weight, dynamic_cast<const OperatorCommutativityTerm*>(t.term.get()),
-              {},       {}};
-    if (term.op != nullptr) {
-      const int m = term.op->active_block();
-      op_block_ = std::max(op_block_, m);
-      term.Xm = term.op->X().topLeftCorner(m, m);
-      term.Ym = term.op->Y().topLeftCorner(m, m);
-    }
+    Term term{t.name, t.term.get(), t.weight,
+              dynamic_cast<const OperatorCommutativityTerm*>(t.term.get())};
+    if (term.op != nullptr) op_block_ = std::max(op_block_, term.op->active_block());
     if (HasHessian(*t.term, k_))
       exact_.push_back(term);
     else
       numeric_.push_back(term);
   }
+  BatchOperatorTerms();
   // Structured when every non-zero of W comes from the Laplacian terms (a user term
   // that folds into W breaks the structure: the general product is used then).
   Eigen::MatrixXd W_lap = Eigen::MatrixXd::Zero(k_, k_);
@@ -65,6 +62,44 @@ RiemannianDerivatives::RiemannianDerivatives(const FunctionalMapProblem& problem
   const double scale = std::max(q.W.cwiseAbs().maxCoeff(), 1e-300);
   structured_ = !spectra_.empty() && (W_lap - q.W).cwiseAbs().maxCoeff() <= 1e-12 * scale;
   (void)W_spectra;
+}
+
+// Every operator term's D^2 f[E] = -2 w (Y E11 X^T + Y^T E11 X) as pairs c A E11 B on
+// the common block m = op_block_ (a term's smaller block is the zero-padded corner).
+// When X^T = s_x X and Y = s_y X (the pipeline's orientation terms: X skew, Y = -X) the
+// two products are one, -4 w s_x s_y X E11 X, with X replaced by its exact (skew or
+// symmetric) part. The pairs are laid side by side, so a product is two matrix
+// products however many terms there are.
+void RiemannianDerivatives::BatchOperatorTerms() {
+  const int m = op_block_;
+  std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> pairs;  // (A, c B)
+  for (const Term& t : exact_) {
+    if (t.op == nullptr) continue;
+    const Eigen::MatrixXd X = t.op->X().topLeftCorner(m, m), Y = t.op->Y().topLeftCorner(m, m);
+    const double tol = 1e-12 * std::max(X.cwiseAbs().maxCoeff(), 1e-300);
+    auto same = [tol](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+      return (a - b).cwiseAbs().maxCoeff() <= tol;
+    };
+    double sx = 0, sy = 0;
+    if (same(X.transpose(), X)) sx = 1;
+    if (same(X.transpose(), -X)) sx = -1;
+    if (same(Y, X)) sy = 1;
+    if (same(Y, -X)) sy = -1;
+    if (sx != 0 && sy != 0) {
+      const Eigen::MatrixXd Xe = 0.5 * (X + sx * X.transpose());
+      pairs.emplace_back(Xe, (-4.0 * t.weight * sx * sy) * Xe);
+    } else {
+      pairs.emplace_back(Y, (-2.0 * t.weight) * X.transpose());
+      pairs.emplace_back(Y.transpose(), (-2.0 * t.weight) * X);
+    }
+  }
+  const int n = static_cast<int>(pairs.size());
+  op_left_.resize(m, m * n);
+  op_right_.resize(m, m * n);
+  for (int p = 0; p < n; ++p) {
+    op_left_.middleCols(p * m, m) = pairs[p].first;
+    op_right_.middleCols(p * m, m) = pairs[p].second;
+  }
 }
 
 void RiemannianDerivatives::CheckTerm(const Term& t, double value,
@@ -175,16 +210,12 @@ Eigen::MatrixXd RiemannianDerivatives::HessianProduct(const Eigen::MatrixXd& Ome
     // D^2 f[E] = -2 (Y E11 X^T + Y^T E11 X), and C^T of it fills columns 0..m-1.
     const int m = op_block_;
     work_Em_.noalias() = C.topRows(m) * Omega.leftCols(m);
-    work_Hm_.setZero(m, m);
-    for (const Term& t : exact_) {
-      if (t.op == nullptr) continue;
-      const int mt = t.Xm.rows();
-      const auto Et = work_Em_.topLeftCorner(mt, mt);
-      work_A_.noalias() = t.Ym * Et;
-      work_Hm_.topLeftCorner(mt, mt).noalias() -= (2.0 * t.weight) * work_A_ * t.Xm.transpose();
-      work_A_.noalias() = t.Ym.transpose() * Et;
-      work_Hm_.topLeftCorner(mt, mt).noalias() -= (2.0 * t.weight) * work_A_ * t.Xm;
-    }
+    // sum_p A_p (E11 c_p B_p): [E11 c_1 B_1, ...] side by side, restacked below each other.
+    const int pairs = static_cast<int>(op_left_.cols()) / m;
+    work_A_.noalias() = work_Em_ * op_right_;
+    work_Op_.resize(m * pairs, m);
+    for (int p = 0; p < pairs; ++p) work_Op_.middleRows(p * m, m) = work_A_.middleCols(p * m, m);
+    work_Hm_.noalias() = op_left_ * work_Op_;
     if (!work_Hm_.allFinite())
       throw Error("operator terms", "the Hessian product has non-finite entries; the solve stops");
     M.leftCols(m).noalias() += C.topRows(m).transpose() * work_Hm_;
@@ -284,6 +315,67 @@ bool RiemannianDerivatives::HessianDiagonal(const Eigen::MatrixXd& V, Eigen::Mat
   }
   d.diagonal().setZero();
   *out = d;
+  return true;
+}
+
+bool RiemannianDerivatives::HessianBlock(const Eigen::MatrixXd& V, const std::vector<int>& idx,
+                                         Eigen::MatrixXd* B) const {
+  if (!structured_ || !numeric_.empty()) return false;
+  for (const Term& t : exact_)
+    if (t.op == nullptr) return false;
+  const int n = static_cast<int>(idx.size());
+  Eigen::MatrixXd VN(k_, n);
+  for (int i = 0; i < n; ++i) VN.col(i) = V.col(idx[i]);
+  // On Omega = VN X VN^T the block of M (H = skew(M)) is sum_p L_p X R_p:
+  //   P Omega                      -> (VN^T P VN) X
+  //   2 Omega diag(a)              -> X (2 VN^T diag(a) VN)
+  //   -4 w N_t Omega diag(l_t)     -> (-4 w VN^T N_t VN) X (VN^T diag(l_t) VN)
+  //   operators, c A E11 B on the leading m x m block, E11 = B1 X B2^T with
+  //   B1 = (C VN)(1:m, :), B2 = VN(1:m, :)  -> (B1^T A B1) X (B2^T c B B2).
+  std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> LR;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  LR.emplace_back(VN.transpose() * P_ * VN, I);
+  LR.emplace_back(I, 2.0 * VN.transpose() * a_.asDiagonal() * VN);
+  for (size_t t = 0; t < spectra_.size(); ++t)
+    LR.emplace_back((-4.0 * spectra_[t].first) * VN.transpose() * N_[t] * VN,
+                    VN.transpose() * spectra_[t].second.asDiagonal() * VN);
+  if (op_block_ > 0) {
+    const int m = op_block_;
+    const Eigen::MatrixXd B1 = C_.topRows(m) * VN, B2 = VN.topRows(m);
+    for (Eigen::Index p = 0; p < op_left_.cols() / m; ++p)
+      LR.emplace_back(B1.transpose() * op_left_.middleCols(p * m, m) * B1,
+                      B2.transpose() * op_right_.middleCols(p * m, m) * B2);
+  }
+  // G_ab = sum_p L_p(:, a) R_p(b, :) (n x n). <e_cd, sum_p L_p e_ab R_p> with
+  // e_ab = (E_ab - E_ba) / sqrt 2 is (D(c, d) - D(d, c)) / 2 for D = G_ab - G_ba.
+  // Panel b holds G_xb for every x below each other: (L_p(:, x) stacked) (R_p(b, :)).
+  const int n2 = n * n, P = static_cast<int>(LR.size());
+  Eigen::MatrixXd Lv(n2, P), Rv(P, n2);
+  for (int p = 0; p < P; ++p) {
+    Lv.col(p) = Eigen::Map<const Eigen::VectorXd>(LR[p].first.data(), n2);
+    const Eigen::MatrixXd Rt = LR[p].second.transpose();
+    Rv.row(p) = Eigen::Map<const Eigen::RowVectorXd>(Rt.data(), n2);
+  }
+  const int size = n * (n - 1) / 2;
+  B->setZero(size, size);
+  auto pair_index = [n](int a, int b) { return a * n - a * (a + 1) / 2 + (b - a - 1); };
+  // Adds sign * skew part of G (upper entries c < d) to column j, on and below the diagonal.
+  auto add = [&](const Eigen::Block<const Eigen::MatrixXd>& G, int j, double sign) {
+    int i = 0;
+    for (int c = 0; c < n; ++c)
+      for (int d = c + 1; d < n; ++d, ++i)
+        if (i >= j) (*B)(i, j) += sign * 0.5 * (G(c, d) - G(d, c));
+  };
+  Eigen::MatrixXd panel(n2, n);
+  for (int b = 0; b < n; ++b) {
+    panel.noalias() = Lv * Rv.middleCols(n * b, n);
+    const Eigen::MatrixXd& Kb = panel;
+    for (int x = 0; x < n; ++x) {
+      if (x < b) add(Kb.block(n * x, 0, n, n), pair_index(x, b), 1.0);   // G_ab, (a, b) = (x, b)
+      if (x > b) add(Kb.block(n * x, 0, n, n), pair_index(b, x), -1.0);  // -G_ba, (a, b) = (b, x)
+    }
+  }
+  B->triangularView<Eigen::StrictlyUpper>() = B->transpose();
   return true;
 }
 

@@ -6,12 +6,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "fmap/solver_internal.h"
 #include "pcofm/fmap/riemannian_hessian.h"
+
+#ifdef PCOFM_HAVE_OPENBLAS
+extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info,
+                        size_t uplo_length);  // LAPACK, in OpenBLAS
+#endif
 
 namespace pcofm::internal {
 namespace {
@@ -21,10 +32,15 @@ using RowMatrix = OrthogonalGroupManifold::RowMatrix;
 double Dot(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return a.cwiseProduct(b).sum(); }
 
 // P^{-1}: an elementwise division by a symmetric positive matrix in the basis
-// V E_ab V^T (V empty: the standard basis), or the identity.
+// V E_ab V^T (V empty: the standard basis), or the identity; with a flat block, the
+// rotations among the columns `block` of V are solved with the block's Cholesky factor
+// instead (coordinates sqrt(2) Z_ab of Z = V^T r V, a < b in block order).
 struct InversePreconditioner {
-  Eigen::MatrixXd inverse_diagonal;  // empty: identity
-  Eigen::MatrixXd V;                 // empty: identity
+  Eigen::MatrixXd inverse_diagonal;                     // empty: identity
+  Eigen::MatrixXd V;                                    // empty: identity
+  std::vector<int> block;                               // empty: no flat block
+  std::shared_ptr<const Eigen::MatrixXd> block_factor;  // lower Cholesky factor L
+  double block_scale = 1.0;  // the same scale as inverse_diagonal's (MakePreconditioner)
   // *z = P^{-1} r.
   void Apply(const Eigen::MatrixXd& r, Eigen::MatrixXd* z) const {
     if (inverse_diagonal.size() == 0) {
@@ -34,7 +50,9 @@ struct InversePreconditioner {
     } else {
       work.noalias() = r * V;
       rotated.noalias() = V.transpose() * work;
+      if (!block.empty()) Gather(rotated);
       rotated = rotated.cwiseProduct(inverse_diagonal);
+      if (!block.empty()) Scatter(&rotated);
       work.noalias() = V * rotated;
       z->noalias() = work * V.transpose();
       *z = 0.5 * (*z - z->transpose()).eval();  // exactly skew despite rounding
@@ -45,20 +63,85 @@ struct InversePreconditioner {
     Apply(r, &z);
     return z;
   }
+  void Gather(const Eigen::MatrixXd& Z) const {
+    const int n = static_cast<int>(block.size());
+    coordinates.resize(n * (n - 1) / 2);
+    int i = 0;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) coordinates(i++) = M_SQRT2 * Z(block[a], block[b]);
+  }
+  void Scatter(Eigen::MatrixXd* Z) const {
+    const auto L = block_factor->triangularView<Eigen::Lower>();
+    L.solveInPlace(coordinates);
+    L.adjoint().solveInPlace(coordinates);
+    const int n = static_cast<int>(block.size());
+    int i = 0;
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        const double x = block_scale * M_SQRT1_2 * coordinates(i++);
+        (*Z)(block[a], block[b]) = x;
+        (*Z)(block[b], block[a]) = -x;
+      }
+    }
+  }
   mutable Eigen::MatrixXd work, rotated;
+  mutable Eigen::VectorXd coordinates;
 };
 
+// B = L L^T: L in B's lower triangle (the upper one is left as it was). False when B
+// is not positive definite. LAPACK's dpotrf where OpenBLAS is linked (twice as fast
+// at the block's size, ~1,000), Eigen's LLT otherwise.
+bool CholeskyInPlace(Eigen::MatrixXd* B) {
+#ifdef PCOFM_HAVE_OPENBLAS
+  const int n = static_cast<int>(B->rows());
+  int info = 0;
+  dpotrf_("L", &n, B->data(), &n, &info, 1);
+  return info == 0;
+#else
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd> > llt(*B);
+  return llt.info() == Eigen::Success;
+#endif
+}
+
+// The flat block of kEigenbasisBlock: the eigenvectors of S (eigenvalues mu) with
+// |mu| <= threshold max |mu|, at most block_size of the smallest |mu|. Empty when the
+// terms have no closed-form block or it is not positive definite.
+void AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOptions& o,
+                  const Eigen::VectorXd& mu, InversePreconditioner* p) {
+  const int k = static_cast<int>(mu.size());
+  std::vector<int> order(k);
+  for (int i = 0; i < k; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::abs(mu(a)) < std::abs(mu(b)); });
+  const double limit = o.block_threshold * mu.cwiseAbs().maxCoeff();
+  std::vector<int> block;
+  for (int i : order)
+    if (static_cast<int>(block.size()) < o.block_size && std::abs(mu(i)) <= limit)
+      block.push_back(i);
+  if (block.size() < 2) return;
+  std::sort(block.begin(), block.end());
+  Eigen::MatrixXd B;
+  if (!model.HessianBlock(p->V, block, &B)) return;
+  if (!CholeskyInPlace(&B)) return;
+  p->block_factor = std::make_shared<const Eigen::MatrixXd>(std::move(B));
+  p->block = std::move(block);
+}
+
 InversePreconditioner MakePreconditioner(const RiemannianDerivatives& model,
-                                         const TrustRegionOptions& o, double relative_gradient) {
+                                         const TrustRegionOptions& o, double relative_gradient,
+                                         bool flat_block) {
   InversePreconditioner p;
   // Far from a critical point the steps follow the Frobenius metric (see solvers.h).
   if (o.preconditioner == Preconditioner::kNone || relative_gradient >= o.precondition_below)
     return p;
   Eigen::MatrixXd d;
-  if (o.preconditioner == Preconditioner::kEigenbasisDiagonal) {
+  if (o.preconditioner == Preconditioner::kEigenbasisDiagonal ||
+      o.preconditioner == Preconditioner::kEigenbasisBlock) {
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(model.multiplier());
-    if (eig.info() == Eigen::Success && model.HessianDiagonal(eig.eigenvectors(), &d))
+    if (eig.info() == Eigen::Success && model.HessianDiagonal(eig.eigenvectors(), &d)) {
       p.V = eig.eigenvectors();
+      if (flat_block) AddFlatBlock(model, o, eig.eigenvalues(), &p);
+    }
   }
   if (p.V.size() == 0) d = model.HessianDiagonal();
   d = d.cwiseAbs();
@@ -72,7 +155,10 @@ InversePreconditioner MakePreconditioner(const RiemannianDerivatives& model,
   // depend on the scale).
   const Eigen::MatrixXd& g = model.gradient();
   const double gg = Dot(g, g), gPg = Dot(g, p(g));
-  if (gg > 0 && gPg > 0) p.inverse_diagonal *= gg / gPg;
+  if (gg > 0 && gPg > 0) {
+    p.inverse_diagonal *= gg / gPg;
+    p.block_scale = gg / gPg;
+  }
   return p;
 }
 
@@ -158,6 +244,7 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
 
   InversePreconditioner Pinv;
   bool fresh = true;  // the model is at a new point (preconditioner to rebuild)
+  double block_failed_at = std::numeric_limits<double>::infinity();  // relative gradient
   int it = 0;
   Eigen::VectorXd d(dim);
   RowMatrix X(k, k), Y(k, k);
@@ -176,7 +263,19 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
       break;
     }
     ++it;
-    if (fresh) Pinv = MakePreconditioner(model, tr, rel);
+    // A flat block, once built, is kept to the end (the point moves little from there);
+    // where it fails (not positive definite yet), it is tried again 10x closer.
+    if (fresh && Pinv.block.empty()) {
+      const bool flat_block = tr.preconditioner == Preconditioner::kEigenbasisBlock &&
+                              tr.block_size >= 2 && rel < tr.block_below &&
+                              rel < 0.1 * block_failed_at;
+      Pinv = MakePreconditioner(model, tr, rel, flat_block);
+      if (flat_block && Pinv.block.empty()) block_failed_at = rel;
+      if (flat_block && o.verbose)
+        LOG(INFO) << "rtr flat block: "
+                  << (Pinv.block.empty() ? std::string("none (not positive definite)")
+                                         : std::to_string(Pinv.block.size()) + " eigenvectors");
+    }
     fresh = false;
     // Superlinear: ||r|| <= ||r_0|| min(kappa, rel^theta); but never more accurate than
     // the outer tolerance needs (after the step the gradient is about the residual).
@@ -202,8 +301,8 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
     const bool accept = rho > tr.acceptance && f_new <= f + rho_reg;
     if (o.verbose)
       LOG(INFO) << "rtr iteration " << it << " f " << f << " |grad| " << model.gradient_norm()
-                << " rho " << rho << " radius " << radius << " inner " << inner.iterations
-                << (accept ? " accepted" : " rejected");
+                << " rho " << rho << " radius " << radius << " step " << step << " inner "
+                << inner.iterations << (accept ? " accepted" : " rejected");
     if (accept) {
       f = model.SetPoint(candidate);
       fresh = true;

@@ -35,6 +35,16 @@
 // O(k^2 m) per point; other exact terms contribute only through the sym(C^T G)
 // part): what the diagonal preconditioner of the trust-region solver inverts.
 //
+// The flat block. HessianBlock(V, idx) is the exact Hessian restricted to the rotations
+// among the columns idx of an orthogonal V: the dense symmetric n(n-1)/2 x n(n-1)/2
+// matrix B(ab, cd) = <Omega_ab, H(Omega_cd)>, Omega_ab = V (E_ab - E_ba) V^T / sqrt(2)
+// for positions a < b of idx (pairs ordered (0,1), (0,2), ..., (1,2), ...). With V the
+// eigenvectors of the multiplier S and idx those whose eigenvalues are near zero, it is
+// where Eq. 6 is flat (docs/solvers.md, "Preconditioning"): there every term maps the
+// block into itself as X -> skew(sum_p L_p X R_p) with n x n matrices L_p, R_p, so B
+// costs one (n^2 x P) (P x n^2) product, P = 3 + the operator pairs. Only for
+// structured W and closed-form terms (returns false otherwise).
+//
 // Errors. SetPoint throws pcofm::Error(term name, "...") when a term's value or
 // gradient is not finite, HessianProduct when a product is not finite: the solve
 // ends with a message naming the term, never with a silently wrong C.
@@ -94,6 +104,11 @@ class RiemannianDerivatives {
   // Returns false (d untouched) for V != I when W is not structured (see above).
   bool HessianDiagonal(const Eigen::MatrixXd& V, Eigen::MatrixXd* d) const;
 
+  // *B as above; false (B untouched) unless W is structured and every weighted term has a
+  // closed-form Hessian (no finite differences, no user term's product).
+  bool HessianBlock(const Eigen::MatrixXd& V, const std::vector<int>& idx,
+                    Eigen::MatrixXd* B) const;
+
   long hessian_products() const { return products_; }
 
  private:
@@ -102,11 +117,11 @@ class RiemannianDerivatives {
     const FunctionalMapTerm* term;
     double weight;
     const OperatorCommutativityTerm* op;  // closed-form operator term, or nullptr
-    Eigen::MatrixXd Xm, Ym;               // op: the leading active blocks of X and Y
   };
   void CheckTerm(const Term& t, double value, const Eigen::MatrixXd* gradient) const;
   double FoldedValue(const Eigen::MatrixXd& C) const;
   Eigen::MatrixXd NumericGradient(const Eigen::MatrixXd& C) const;  // Omega of numeric_ terms
+  void BatchOperatorTerms();                                        // fills op_left_, op_right_
 
   const FunctionalMapProblem* problem_;
   OrthogonalGroupManifold manifold_;
@@ -117,6 +132,8 @@ class RiemannianDerivatives {
   Eigen::VectorXd a_;
   std::vector<std::pair<double, Eigen::VectorXd>> spectra_;  // (w_t, l_t)
   int op_block_ = 0;  // largest active block of the operator terms
+  // The operator terms' Hessian as sum_p A_p E11 B_p (BatchOperatorTerms), m x (m P):
+  Eigen::MatrixXd op_left_, op_right_;  // [A_1 ... A_P], [B_1 ... B_P] (weights in B)
 
   // At the point.
   Eigen::MatrixXd C_, grad_, S_, numeric_grad_;
@@ -125,7 +142,7 @@ class RiemannianDerivatives {
   double value_ = 0, gradient_norm_ = 0;
   mutable long products_ = 0;
   // Work space of HessianProduct (no allocation per product).
-  mutable Eigen::MatrixXd work_M_, work_E_, work_T_, work_Em_, work_Hm_, work_A_;
+  mutable Eigen::MatrixXd work_M_, work_E_, work_T_, work_Em_, work_Hm_, work_A_, work_Op_;
 };
 
 }  // namespace pcofm

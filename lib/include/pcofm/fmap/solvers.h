@@ -221,6 +221,13 @@ enum class Preconditioner {
   // step, four k x k x k products per application. Falls back to kDiagonal when the
   // folded W is not made of Laplacian terms.
   kEigenbasisDiagonal,
+  // kEigenbasisDiagonal, and once the relative gradient is below block_below, the exact
+  // Hessian on the flat block as well: the rotations among the (at most block_size)
+  // eigenvectors of S whose eigenvalues are within block_threshold x max |eigenvalue| of
+  // zero (RiemannianDerivatives::HessianBlock, Cholesky-factorised). That preconditioner
+  // is built once and kept to the end of the solve. Falls back to kEigenbasisDiagonal
+  // when the terms have no closed-form block or the block is not positive definite.
+  kEigenbasisBlock,
 };
 
 // The chart ceres-lbfgs works in: the orthonormal skew coordinates of
@@ -248,6 +255,10 @@ struct TrustRegionOptions {
   // ceres-lbfgs and wen-yin in the Frobenius metric), and there S is no multiplier.
   double precondition_below = 0.1;
   double preconditioner_floor = 1e-6;
+  // kEigenbasisBlock (docs/solvers.md, "The flat block").
+  double block_below = 1e-3;
+  double block_threshold = 1e-3;
+  int block_size = 50;  // at most this many eigenvectors: a block of n(n-1)/2 rotations
 };
 
 template <class Fields>  // pcofm/option_fields.h
@@ -264,12 +275,21 @@ void DeclareFields(Fields& f, TrustRegionOptions& o) {
   f.Double("theta", &o.theta, "see kappa", Bounds::Positive());
   f.Choice("preconditioner", &o.preconditioner, "truncated-CG preconditioner",
            {{"eigenbasis-diagonal", Preconditioner::kEigenbasisDiagonal},
+            {"eigenbasis-block", Preconditioner::kEigenbasisBlock},
             {"diagonal", Preconditioner::kDiagonal},
             {"none", Preconditioner::kNone}});
   f.Double("precondition_below", &o.precondition_below,
            "precondition once the relative gradient is below this", Bounds::AtLeast(0));
   f.Double("preconditioner_floor", &o.preconditioner_floor,
            "diagonal entries clamped below at this x the largest", Bounds::Above(0, 1));
+  f.Double("block_below", &o.block_below,
+           "eigenbasis-block: add the flat block once the relative gradient is below this",
+           Bounds::AtLeast(0));
+  f.Double("block_threshold", &o.block_threshold,
+           "eigenbasis-block: eigenvalues of S within this x the largest |eigenvalue| of zero",
+           Bounds::Above(0, 1));
+  f.Int("block_size", &o.block_size,
+        "eigenbasis-block: at most this many eigenvectors (0: no block)", Bounds::AtLeast(0));
 }
 
 struct SolverOptions {
