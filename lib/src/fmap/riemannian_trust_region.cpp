@@ -23,9 +23,9 @@
 // LAPACK, in OpenBLAS.
 extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info,
                         size_t uplo_length);
-extern "C" void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a,
-                        const int* lda, double* w, double* work, const int* lwork, int* iwork,
-                        const int* liwork, int* info, size_t jobz_length, size_t uplo_length);
+extern "C" void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda,
+                        double* w, double* work, const int* lwork, int* iwork, const int* liwork,
+                        int* info, size_t jobz_length, size_t uplo_length);
 #endif
 
 namespace pcofm::internal {
@@ -131,10 +131,10 @@ bool SymmetricEigen(const Eigen::MatrixXd& S, Eigen::VectorXd* mu, Eigen::Matrix
 }
 
 // The flat block of kEigenbasisBlock: the eigenvectors of S (eigenvalues mu) with
-// |mu| <= threshold max |mu|, at most block_size of the smallest |mu|. Empty when the
-// terms have no closed-form block or it is not positive definite.
-void AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOptions& o,
-                  const Eigen::VectorXd& mu, InversePreconditioner* p) {
+// |mu| <= threshold max |mu|, at most block_size of the smallest |mu|. Returns why there
+// is none (p untouched), or nullptr.
+const char* AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOptions& o,
+                         const Eigen::VectorXd& mu, InversePreconditioner* p) {
   const int k = static_cast<int>(mu.size());
   std::vector<int> order(k);
   for (int i = 0; i < k; ++i) order[i] = i;
@@ -145,18 +145,20 @@ void AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOptions& 
   for (int i : order)
     if (static_cast<int>(block.size()) < o.block_size && std::abs(mu(i)) <= limit)
       block.push_back(i);
-  if (block.size() < 2) return;
+  if (block.size() < 2) return "fewer than two eigenvalues of S near zero";
   std::sort(block.begin(), block.end());
   Eigen::MatrixXd B;
-  if (!model.HessianBlock(p->V, block, &B)) return;
-  if (!CholeskyInPlace(&B)) return;
+  if (!model.HessianBlock(p->V, block, &B)) return "no closed form for these terms";
+  if (!B.allFinite() || !CholeskyInPlace(&B)) return "not positive definite";
   p->block_factor = std::make_shared<const Eigen::MatrixXd>(std::move(B));
   p->block = std::move(block);
+  return nullptr;
 }
 
+// flat_block: try kEigenbasisBlock's block; *no_block then says why there is none.
 InversePreconditioner MakePreconditioner(const RiemannianDerivatives& model,
                                          const TrustRegionOptions& o, double relative_gradient,
-                                         bool flat_block) {
+                                         bool flat_block, const char** no_block) {
   InversePreconditioner p;
   // Far from a critical point the steps follow the Frobenius metric (see solvers.h).
   if (o.preconditioner == Preconditioner::kNone || relative_gradient >= o.precondition_below)
@@ -168,7 +170,7 @@ InversePreconditioner MakePreconditioner(const RiemannianDerivatives& model,
     Eigen::MatrixXd V;
     if (SymmetricEigen(model.multiplier(), &mu, &V) && model.HessianDiagonal(V, &d)) {
       p.V = std::move(V);
-      if (flat_block) AddFlatBlock(model, o, mu, &p);
+      if (flat_block) *no_block = AddFlatBlock(model, o, mu, &p);
     }
   }
   if (p.V.size() == 0) d = model.HessianDiagonal();
@@ -297,11 +299,12 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
       const bool flat_block = tr.preconditioner == Preconditioner::kEigenbasisBlock &&
                               tr.block_size >= 2 && rel < tr.block_below &&
                               rel < 0.1 * block_failed_at;
-      Pinv = MakePreconditioner(model, tr, rel, flat_block);
+      const char* no_block = "no eigenbasis";
+      Pinv = MakePreconditioner(model, tr, rel, flat_block, &no_block);
       if (flat_block && Pinv.block.empty()) block_failed_at = rel;
       if (flat_block && o.verbose)
         LOG(INFO) << "rtr flat block: "
-                  << (Pinv.block.empty() ? std::string("none (not positive definite)")
+                  << (Pinv.block.empty() ? std::string("none (") + no_block + ")"
                                          : std::to_string(Pinv.block.size()) + " eigenvectors");
     }
     fresh = false;

@@ -574,6 +574,11 @@ void CheckOptions(const SolverOptions& o) {
     bad("trust_region.precondition_below", "must be >= 0");
   if (!(tr.preconditioner_floor > 0 && tr.preconditioner_floor <= 1))
     bad("trust_region.preconditioner_floor", "must be in (0, 1]");
+  if (!(tr.block_below >= 0) || std::isnan(tr.block_below))
+    bad("trust_region.block_below", "must be >= 0");
+  if (!(tr.block_threshold > 0 && tr.block_threshold <= 1))
+    bad("trust_region.block_threshold", "must be in (0, 1]");
+  if (tr.block_size < 0) bad("trust_region.block_size", "must be >= 0");
   if (o.icp.iterations < 0) bad("icp.iterations", "must be >= 0");
   if (o.zoomout.step < 1) bad("zoomout.step", "must be >= 1");
   if (o.zoomout.start_k < 1) bad("zoomout.start_k", "must be >= 1");

@@ -247,7 +247,7 @@ struct TrustRegionOptions {
   // The truncated-CG stopping rule (docs/solvers.md says how they were chosen).
   double kappa = 0.3;
   double theta = 0.5;
-  Preconditioner preconditioner = Preconditioner::kEigenbasisDiagonal;
+  Preconditioner preconditioner = Preconditioner::kEigenbasisBlock;
   // The preconditioner runs once ||grad f|| / ||grad f(C_0)|| is below this; before, the
   // steps follow the Frobenius metric. Far from a critical point a preconditioned flow
   // leads into other, often worse, local minima of Eq. 6 (docs/solvers.md: the table's
