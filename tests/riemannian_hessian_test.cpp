@@ -237,6 +237,22 @@ TEST(RiemannianDerivatives, NoFlatBlockWithoutAClosedForm) {
   EXPECT_EQ(B, Eigen::MatrixXd::Constant(2, 2, 7.0));  // untouched
 }
 
+TEST(RiemannianDerivatives, FlatBlockRejectsBadColumns) {
+  std::mt19937 rng(15);
+  const int k = 6;
+  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
+  RiemannianDerivatives model(p);
+  model.SetPoint(RandomOrthogonal(k, 1, rng));
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(k, k);
+  Eigen::MatrixXd B;
+  EXPECT_THROW(model.HessianBlock(I, {0, 2, 2}, &B), Error);
+  EXPECT_THROW(model.HessianBlock(I, {0, k}, &B), Error);
+  EXPECT_THROW(model.HessianBlock(I, {-1, 1}, &B), Error);
+  EXPECT_THROW(model.HessianBlock(Eigen::MatrixXd::Identity(k - 1, k - 1), {0, 1}, &B), Error);
+  EXPECT_TRUE(model.HessianBlock(I, {4, 1}, &B));
+  EXPECT_EQ(B.rows(), 1);
+}
+
 TEST(RiemannianDerivatives, HessianIsSelfAdjointOnTheTangentSpace) {
   std::mt19937 rng(3);
   const int k = 16;

@@ -320,6 +320,15 @@ bool RiemannianDerivatives::HessianDiagonal(const Eigen::MatrixXd& V, Eigen::Mat
 
 bool RiemannianDerivatives::HessianBlock(const Eigen::MatrixXd& V, const std::vector<int>& idx,
                                          Eigen::MatrixXd* B) const {
+  if (V.rows() != k_ || V.cols() != k_)
+    throw Error("V", "expected a " + std::to_string(k_) + " x " + std::to_string(k_) + " matrix");
+  std::vector<bool> used(static_cast<size_t>(k_), false);
+  for (int i : idx) {
+    if (i < 0 || i >= k_ || used[static_cast<size_t>(i)])
+      throw Error("idx", "the block's columns must be distinct and in [0, " + std::to_string(k_) +
+                             "), got " + std::to_string(i));
+    used[static_cast<size_t>(i)] = true;
+  }
   if (!structured_ || !numeric_.empty()) return false;
   for (const Term& t : exact_)
     if (t.op == nullptr) return false;

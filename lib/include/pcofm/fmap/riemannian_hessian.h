@@ -106,6 +106,8 @@ class RiemannianDerivatives {
 
   // *B as above; false (B untouched) unless W is structured and every weighted term has a
   // closed-form Hessian (no finite differences, no user term's product).
+  // \throw pcofm::Error("V"/"idx", problem) for a V that is not k x k, or columns that
+  // repeat or are out of range.
   bool HessianBlock(const Eigen::MatrixXd& V, const std::vector<int>& idx,
                     Eigen::MatrixXd* B) const;
 
