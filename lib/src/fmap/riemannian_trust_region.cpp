@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,14 +36,15 @@ double Dot(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return a.cwiseP
 
 // P^{-1}: an elementwise division by a symmetric positive matrix in the basis
 // V E_ab V^T (V empty: the standard basis), or the identity; with a flat block, the
-// rotations among the columns `block` of V are solved with the block's Cholesky factor
-// instead (coordinates sqrt(2) Z_ab of Z = V^T r V, a < b in block order).
+// rotations (a, b) of block_pairs are solved with the block's Cholesky factor instead
+// (coordinates sqrt(2) Z_ab of Z = V^T r V, in HessianBlock's pair order).
 struct InversePreconditioner {
-  Eigen::MatrixXd inverse_diagonal;                     // empty: identity
-  Eigen::MatrixXd V;                                    // empty: identity
-  std::vector<int> block;                               // empty: no flat block
-  std::shared_ptr<const Eigen::MatrixXd> block_factor;  // lower Cholesky factor L
+  Eigen::MatrixXd inverse_diagonal;              // empty: identity
+  Eigen::MatrixXd V;                             // empty: identity
+  std::vector<std::pair<int, int>> block_pairs;  // empty: no flat block
+  Eigen::MatrixXd block_factor;                  // its lower Cholesky factor L
   double block_scale = 1.0;  // the same scale as inverse_diagonal's (MakePreconditioner)
+  bool has_block() const { return !block_pairs.empty(); }
   // *z = P^{-1} r.
   void Apply(const Eigen::MatrixXd& r, Eigen::MatrixXd* z) const {
     if (inverse_diagonal.size() == 0) {
@@ -54,9 +54,9 @@ struct InversePreconditioner {
     } else {
       work.noalias() = r * V;
       rotated.noalias() = V.transpose() * work;
-      if (!block.empty()) Gather(rotated);
+      if (has_block()) Gather(rotated);
       rotated = rotated.cwiseProduct(inverse_diagonal);
-      if (!block.empty()) Scatter(&rotated);
+      if (has_block()) Scatter(&rotated);
       work.noalias() = V * rotated;
       z->noalias() = work * V.transpose();
       *z = 0.5 * (*z - z->transpose()).eval();  // exactly skew despite rounding
@@ -68,24 +68,19 @@ struct InversePreconditioner {
     return z;
   }
   void Gather(const Eigen::MatrixXd& Z) const {
-    const int n = static_cast<int>(block.size());
-    coordinates.resize(n * (n - 1) / 2);
-    int i = 0;
-    for (int a = 0; a < n; ++a)
-      for (int b = a + 1; b < n; ++b) coordinates(i++) = M_SQRT2 * Z(block[a], block[b]);
+    coordinates.resize(static_cast<Eigen::Index>(block_pairs.size()));
+    for (size_t i = 0; i < block_pairs.size(); ++i)
+      coordinates(i) = M_SQRT2 * Z(block_pairs[i].first, block_pairs[i].second);
   }
   void Scatter(Eigen::MatrixXd* Z) const {
-    const auto L = block_factor->triangularView<Eigen::Lower>();
+    const auto L = block_factor.triangularView<Eigen::Lower>();
     L.solveInPlace(coordinates);
     L.adjoint().solveInPlace(coordinates);
-    const int n = static_cast<int>(block.size());
-    int i = 0;
-    for (int a = 0; a < n; ++a) {
-      for (int b = a + 1; b < n; ++b) {
-        const double x = block_scale * M_SQRT1_2 * coordinates(i++);
-        (*Z)(block[a], block[b]) = x;
-        (*Z)(block[b], block[a]) = -x;
-      }
+    for (size_t i = 0; i < block_pairs.size(); ++i) {
+      const auto [a, b] = block_pairs[i];
+      const double x = block_scale * M_SQRT1_2 * coordinates(i);
+      (*Z)(a, b) = x;
+      (*Z)(b, a) = -x;
     }
   }
   mutable Eigen::MatrixXd work, rotated;
@@ -102,7 +97,7 @@ bool CholeskyInPlace(Eigen::MatrixXd* B) {
   dpotrf_("L", &n, B->data(), &n, &info, 1);
   return info == 0;
 #else
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd> > llt(*B);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*B);
   return llt.info() == Eigen::Success;
 #endif
 }
@@ -150,8 +145,9 @@ const char* AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOp
   Eigen::MatrixXd B;
   if (!model.HessianBlock(p->V, block, &B)) return "no closed form for these terms";
   if (!B.allFinite() || !CholeskyInPlace(&B)) return "not positive definite";
-  p->block_factor = std::make_shared<const Eigen::MatrixXd>(std::move(B));
-  p->block = std::move(block);
+  p->block_factor = std::move(B);
+  for (size_t a = 0; a < block.size(); ++a)
+    for (size_t b = a + 1; b < block.size(); ++b) p->block_pairs.emplace_back(block[a], block[b]);
   return nullptr;
 }
 
@@ -295,17 +291,17 @@ RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::
     ++it;
     // A flat block, once built, is kept to the end (the point moves little from there);
     // where it fails (not positive definite yet), it is tried again 10x closer.
-    if (fresh && Pinv.block.empty()) {
+    if (fresh && !Pinv.has_block()) {
       const bool flat_block = tr.preconditioner == Preconditioner::kEigenbasisBlock &&
                               tr.block_size >= 2 && rel < tr.block_below &&
                               rel < 0.1 * block_failed_at;
       const char* no_block = "no eigenbasis";
       Pinv = MakePreconditioner(model, tr, rel, flat_block, &no_block);
-      if (flat_block && Pinv.block.empty()) block_failed_at = rel;
+      if (flat_block && !Pinv.has_block()) block_failed_at = rel;
       if (flat_block && o.verbose)
         LOG(INFO) << "rtr flat block: "
-                  << (Pinv.block.empty() ? std::string("none (") + no_block + ")"
-                                         : std::to_string(Pinv.block.size()) + " eigenvectors");
+                  << (!Pinv.has_block() ? std::string("none (") + no_block + ")"
+                                        : std::to_string(Pinv.block_pairs.size()) + " rotations");
     }
     fresh = false;
     // Superlinear: ||r|| <= ||r_0|| min(kappa, rel^theta); but never more accurate than
