@@ -131,22 +131,26 @@ Eigen::MatrixXd NumericHessian(RiemannianDerivatives& model, const Eigen::Matrix
 
 double Inner(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return a.cwiseProduct(b).sum(); }
 
+// The operator terms' value and gradient come from their batched Hessian pairs (one
+// pair per term for the skew and symmetric shapes): checked for the three shapes.
 TEST(RiemannianDerivatives, GradientIsTheSkewPartAndValueMatchesTheProblem) {
   std::mt19937 rng(1);
   const int k = 12;
-  const FunctionalMapProblem p = PipelineLikeProblem(k, rng);
-  RiemannianDerivatives model(p);
-  EXPECT_TRUE(model.exact());
-  for (int det : {+1, -1}) {
-    const Eigen::MatrixXd C = RandomOrthogonal(k, det, rng);
-    const double f = model.SetPoint(C);
-    Eigen::MatrixXd G;
-    EXPECT_NEAR(f, p.Evaluate(C, &G), 1e-9 * std::abs(f));
-    const Eigen::MatrixXd grad = Skew(C.transpose() * G);
-    EXPECT_LT((model.gradient() - grad).norm(), 1e-10 * grad.norm());
-    EXPECT_NEAR(model.gradient_norm(), grad.norm(), 1e-10 * grad.norm());
-    EXPECT_LT((model.gradient() + model.gradient().transpose()).norm(), 1e-14 * grad.norm());
-    EXPECT_NEAR(model.Value(C), f, 1e-12 * std::abs(f));
+  for (Operators operators : {Operators::kGeneral, Operators::kSkew, Operators::kSymmetric}) {
+    const FunctionalMapProblem p = PipelineLikeProblem(k, rng, operators);
+    RiemannianDerivatives model(p);
+    EXPECT_TRUE(model.exact());
+    for (int det : {+1, -1}) {
+      const Eigen::MatrixXd C = RandomOrthogonal(k, det, rng);
+      const double f = model.SetPoint(C);
+      Eigen::MatrixXd G;
+      EXPECT_NEAR(f, p.Evaluate(C, &G), 1e-9 * std::abs(f));
+      const Eigen::MatrixXd grad = Skew(C.transpose() * G);
+      EXPECT_LT((model.gradient() - grad).norm(), 1e-10 * grad.norm());
+      EXPECT_NEAR(model.gradient_norm(), grad.norm(), 1e-10 * grad.norm());
+      EXPECT_LT((model.gradient() + model.gradient().transpose()).norm(), 1e-14 * grad.norm());
+      EXPECT_NEAR(model.Value(C), f, 1e-12 * std::abs(f));
+    }
   }
 }
 
@@ -360,6 +364,25 @@ TEST(RiemannianDerivatives, NonFiniteTermIsNamed) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.subject(), "my_broken_term");
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
+
+// An operator term whose value overflows at an orthogonal C is named, though the
+// operator terms are evaluated together.
+TEST(RiemannianDerivatives, OverflowingOperatorTermIsNamed) {
+  std::mt19937 rng(8);
+  const int k = 6;
+  FunctionalMapProblem p = PipelineLikeProblem(k, rng, Operators::kSkew);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(k, k);
+  X.topLeftCorner(2, 2) << 0, 1e200, -1e200, 0;
+  p.AddOperatorCommutativity("huge", X, X, 1.0);
+  RiemannianDerivatives model(p);
+  try {
+    model.SetPoint(RandomOrthogonal(k, +1, rng));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), "huge");
     EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
   }
 }

@@ -100,6 +100,41 @@ void RiemannianDerivatives::BatchOperatorTerms() {
     op_left_.middleCols(p * m, m) = pairs[p].first;
     op_right_.middleCols(p * m, m) = pairs[p].second;
   }
+  op_constant_ = 0;
+  for (const Term& t : exact_)
+    if (t.op != nullptr)
+      op_constant_ += t.weight * (t.op->X().squaredNorm() + t.op->Y().squaredNorm());
+}
+
+// *out = sum_p A_p E11 B_p (m x m): [E11 B_1, ...] side by side, restacked below each
+// other, times [A_1 ... A_P]: two matrix products however many pairs there are.
+void RiemannianDerivatives::ApplyOperatorPairs(const Eigen::MatrixXd& E11,
+                                               Eigen::MatrixXd* out) const {
+  const int m = op_block_;
+  const int pairs = static_cast<int>(op_left_.cols()) / m;
+  work_A_.noalias() = E11 * op_right_;
+  work_Op_.resize(m * pairs, m);
+  for (int p = 0; p < pairs; ++p) work_Op_.middleRows(p * m, m) = work_A_.middleCols(p * m, m);
+  out->noalias() = op_left_ * work_Op_;
+}
+
+// Each operator term is its constant w (||X||^2 + ||Y||^2) on O(k) plus a quadratic form
+// q of C whose gradient is its Hessian applied to C, so q(C) = <C, grad q(C)> / 2: the sum
+// and its gradient (the leading m x m block, *G11) come from one ApplyOperatorPairs. A
+// non-finite result is traced to the term that gives it.
+double RiemannianDerivatives::OperatorTerms(const Eigen::MatrixXd& C, Eigen::MatrixXd* G11) const {
+  const int m = op_block_;
+  work_C11_ = C.topLeftCorner(m, m);
+  ApplyOperatorPairs(work_C11_, G11);
+  const double value = op_constant_ + 0.5 * work_C11_.cwiseProduct(*G11).sum();
+  if (!std::isfinite(value) || !G11->allFinite()) {
+    Eigen::MatrixXd g;
+    for (const Term& t : exact_)
+      if (t.op != nullptr) CheckTerm(t, t.term->EvaluateOrthogonal(C, &g), &g);
+    throw Error("operator terms",
+                "the terms' sum is not finite at an orthogonal C; the solve stops");
+  }
+  return value;
 }
 
 void RiemannianDerivatives::CheckTerm(const Term& t, double value,
@@ -152,7 +187,12 @@ double RiemannianDerivatives::SetPoint(const Eigen::MatrixXd& C) {
   const QuadraticForm& q = problem_->quadratic_part();
   value_ = FoldedValue(C);
   Eigen::MatrixXd G = 2.0 * (q.W.cwiseProduct(C) - q.L), g;
+  if (op_block_ > 0) {
+    value_ += OperatorTerms(C, &work_G11_);
+    G.topLeftCorner(op_block_, op_block_) += work_G11_;
+  }
   for (const Term& t : exact_) {
+    if (t.op != nullptr) continue;  // above
     const double v = t.term->EvaluateOrthogonal(C, &g);
     CheckTerm(t, v, &g);
     value_ += t.weight * v;
@@ -210,12 +250,7 @@ Eigen::MatrixXd RiemannianDerivatives::HessianProduct(const Eigen::MatrixXd& Ome
     // D^2 f[E] = -2 (Y E11 X^T + Y^T E11 X), and C^T of it fills columns 0..m-1.
     const int m = op_block_;
     work_Em_.noalias() = C.topRows(m) * Omega.leftCols(m);
-    // sum_p A_p (E11 c_p B_p): [E11 c_1 B_1, ...] side by side, restacked below each other.
-    const int pairs = static_cast<int>(op_left_.cols()) / m;
-    work_A_.noalias() = work_Em_ * op_right_;
-    work_Op_.resize(m * pairs, m);
-    for (int p = 0; p < pairs; ++p) work_Op_.middleRows(p * m, m) = work_A_.middleCols(p * m, m);
-    work_Hm_.noalias() = op_left_ * work_Op_;
+    ApplyOperatorPairs(work_Em_, &work_Hm_);
     if (!work_Hm_.allFinite())
       throw Error("operator terms", "the Hessian product has non-finite entries; the solve stops");
     M.leftCols(m).noalias() += C.topRows(m).transpose() * work_Hm_;

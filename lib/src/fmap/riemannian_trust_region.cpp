@@ -20,7 +20,7 @@
 
 #ifdef PCOFM_HAVE_OPENBLAS
 // LAPACK, in OpenBLAS.
-extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info,
+extern "C" void spotrf_(const char* uplo, const int* n, float* a, const int* lda, int* info,
                         size_t uplo_length);
 extern "C" void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda,
                         double* w, double* work, const int* lwork, int* iwork, const int* liwork,
@@ -42,7 +42,7 @@ struct InversePreconditioner {
   Eigen::MatrixXd inverse_diagonal;              // empty: identity
   Eigen::MatrixXd V;                             // empty: identity
   std::vector<std::pair<int, int>> block_pairs;  // empty: no flat block
-  Eigen::MatrixXd block_factor;                  // its lower Cholesky factor L
+  Eigen::MatrixXf block_factor;                  // its lower Cholesky factor L (float)
   double block_scale = 1.0;  // the same scale as inverse_diagonal's (MakePreconditioner)
   bool has_block() const { return !block_pairs.empty(); }
   // *z = P^{-1} r.
@@ -70,7 +70,7 @@ struct InversePreconditioner {
   void Gather(const Eigen::MatrixXd& Z) const {
     coordinates.resize(static_cast<Eigen::Index>(block_pairs.size()));
     for (size_t i = 0; i < block_pairs.size(); ++i)
-      coordinates(i) = M_SQRT2 * Z(block_pairs[i].first, block_pairs[i].second);
+      coordinates(i) = static_cast<float>(M_SQRT2 * Z(block_pairs[i].first, block_pairs[i].second));
   }
   void Scatter(Eigen::MatrixXd* Z) const {
     const auto L = block_factor.triangularView<Eigen::Lower>();
@@ -84,20 +84,22 @@ struct InversePreconditioner {
     }
   }
   mutable Eigen::MatrixXd work, rotated;
-  mutable Eigen::VectorXd coordinates;
+  mutable Eigen::VectorXf coordinates;
 };
 
 // B = L L^T: L in B's lower triangle (the upper one is left as it was). False when B
-// is not positive definite. LAPACK's dpotrf where OpenBLAS is linked (twice as fast
-// at the block's size, ~1,000), Eigen's LLT otherwise.
-bool CholeskyInPlace(Eigen::MatrixXd* B) {
+// is not positive definite. LAPACK's spotrf where OpenBLAS is linked (twice as fast
+// at the block's size, ~1,000), Eigen's LLT otherwise. In single precision: the factor
+// is a preconditioner, so a factor of B to float accuracy serves as well, and it is
+// made and applied twice as fast (half the memory: 6 MB at 1,225 rotations).
+bool CholeskyInPlace(Eigen::MatrixXf* B) {
 #ifdef PCOFM_HAVE_OPENBLAS
   const int n = static_cast<int>(B->rows());
   int info = 0;
-  dpotrf_("L", &n, B->data(), &n, &info, 1);
+  spotrf_("L", &n, B->data(), &n, &info, 1);
   return info == 0;
 #else
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*B);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXf>> llt(*B);
   return llt.info() == Eigen::Success;
 #endif
 }
@@ -144,8 +146,11 @@ const char* AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOp
   std::sort(block.begin(), block.end());
   Eigen::MatrixXd B;
   if (!model.HessianBlock(p->V, block, &B)) return "no closed form for these terms";
-  if (!B.allFinite() || !CholeskyInPlace(&B)) return "not positive definite";
-  p->block_factor = std::move(B);
+  if (!B.allFinite()) return "not finite";
+  Eigen::MatrixXf Bf = B.cast<float>();
+  B.resize(0, 0);
+  if (!CholeskyInPlace(&Bf)) return "not positive definite";
+  p->block_factor = std::move(Bf);
   for (size_t a = 0; a < block.size(); ++a)
     for (size_t b = a + 1; b < block.size(); ++b) p->block_pairs.emplace_back(block[a], block[b]);
   return nullptr;

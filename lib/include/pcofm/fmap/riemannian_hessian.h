@@ -123,7 +123,9 @@ class RiemannianDerivatives {
   void CheckTerm(const Term& t, double value, const Eigen::MatrixXd* gradient) const;
   double FoldedValue(const Eigen::MatrixXd& C) const;
   Eigen::MatrixXd NumericGradient(const Eigen::MatrixXd& C) const;  // Omega of numeric_ terms
-  void BatchOperatorTerms();                                        // fills op_left_, op_right_
+  void BatchOperatorTerms();  // fills op_left_, op_right_, op_constant_
+  void ApplyOperatorPairs(const Eigen::MatrixXd& E11, Eigen::MatrixXd* out) const;
+  double OperatorTerms(const Eigen::MatrixXd& C, Eigen::MatrixXd* G11) const;
 
   const FunctionalMapProblem* problem_;
   OrthogonalGroupManifold manifold_;
@@ -136,6 +138,7 @@ class RiemannianDerivatives {
   int op_block_ = 0;  // largest active block of the operator terms
   // The operator terms' Hessian as sum_p A_p E11 B_p (BatchOperatorTerms), m x (m P):
   Eigen::MatrixXd op_left_, op_right_;  // [A_1 ... A_P], [B_1 ... B_P] (weights in B)
+  double op_constant_ = 0;              // sum_t w_t (||X_t||^2 + ||Y_t||^2)
 
   // At the point.
   Eigen::MatrixXd C_, grad_, S_, numeric_grad_;
@@ -145,6 +148,7 @@ class RiemannianDerivatives {
   mutable long products_ = 0;
   // Work space of HessianProduct (no allocation per product).
   mutable Eigen::MatrixXd work_M_, work_E_, work_T_, work_Em_, work_Hm_, work_A_, work_Op_;
+  mutable Eigen::MatrixXd work_C11_, work_G11_;  // OperatorTerms
 };
 
 }  // namespace pcofm
