@@ -374,6 +374,31 @@ TEST(RiemannianTrustRegion, AgreesWithTheFirstOrderSolversRunToConvergence) {
   EXPECT_LT(results[0].iterations * 10, results[1].iterations) << "RTR vs L-BFGS iterations";
 }
 
+// Wen-Yin's preconditioned steps (WenYinOptions::precondition): the same optimum in a
+// fraction of the plain gradient steps.
+TEST(WenYin, PreconditionedStepsReachTheSameOptimumSooner) {
+  std::mt19937 rng(23);
+  const FunctionalMapProblem p = MakeIllConditionedProblem(24, rng);
+  const Eigen::MatrixXd start = DefaultStart(p);
+  std::vector<SolverResult> results;
+  for (bool precondition : {false, true}) {
+    SolverOptions options;
+    options.solver = SolverType::kWenYin;
+    options.wen_yin.precondition = precondition;
+    options.max_iterations = 100000;
+    options.function_tolerance = 0;
+    options.parameter_tolerance = 0;
+    options.gradient_tolerance = 1e-9;
+    results.push_back(OptimizeMap(p, options, start));
+    EXPECT_TRUE(results.back().converged) << results.back().termination;
+  }
+  EXPECT_NEAR(results[1].objective, results[0].objective, 1e-9 * std::abs(results[0].objective));
+  EXPECT_LT((results[1].C - results[0].C).norm(), 1e-5);
+  EXPECT_NE(results[1].termination.find("preconditioned"), std::string::npos);
+  EXPECT_LT(results[1].iterations * 3, results[0].iterations)
+      << results[1].iterations << " preconditioned against " << results[0].iterations;
+}
+
 TEST(RiemannianTrustRegion, PreconditionerSavesInnerIterations) {
   std::mt19937 rng(22);
   const FunctionalMapProblem p = MakeIllConditionedProblem(40, rng);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -246,6 +247,16 @@ InnerResult TruncatedCg(const RiemannianDerivatives& model, const InversePrecond
 }
 
 }  // namespace
+
+SkewPreconditioner EigenbasisDiagonalInverse(const RiemannianDerivatives& model,
+                                             const TrustRegionOptions& options) {
+  TrustRegionOptions o = options;
+  o.preconditioner = Preconditioner::kEigenbasisDiagonal;
+  const char* no_block = nullptr;
+  auto p =
+      std::make_shared<InversePreconditioner>(MakePreconditioner(model, o, 0.0, false, &no_block));
+  return [p](const Eigen::MatrixXd& r, Eigen::MatrixXd* z) { p->Apply(r, z); };
+}
 
 RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::MatrixXd& start,
                               const SolverOptions& o, Clock::time_point t0) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "pcofm/fmap/functional_map.h"
+#include "pcofm/fmap/riemannian_hessian.h"
 #include "pcofm/fmap/solvers.h"
 
 namespace pcofm::internal {
@@ -40,6 +42,14 @@ struct RunInfo {
 // is already optimal to round-off (g0 ~ 1e-15 Gamma) from asking for a drop
 // below rounding; it is far below g0 on any start the pipeline makes.
 double GradientReference(const FunctionalMapProblem& problem, double g0);
+
+// *z = P^{-1} r for skew k x k r: the trust region's eigenbasis-diagonal preconditioner
+// at the model's point (riemannian_trust_region.cpp), scaled so that the gradient has
+// the same norm in P's metric as in the Frobenius one; the identity where it cannot be
+// built. (Used by the preconditioned Wen-Yin steps.)
+using SkewPreconditioner = std::function<void(const Eigen::MatrixXd& r, Eigen::MatrixXd* z)>;
+SkewPreconditioner EigenbasisDiagonalInverse(const RiemannianDerivatives& model,
+                                             const TrustRegionOptions& options);
 
 // The Riemannian trust region (riemannian_trust_region.cpp).
 RunInfo RiemannianTrustRegion(const FunctionalMapProblem& problem, const Eigen::MatrixXd& start,

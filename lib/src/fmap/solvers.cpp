@@ -184,7 +184,9 @@ double internal::GradientReference(const FunctionalMapProblem& problem, double g
 }
 
 namespace {
+using internal::EigenbasisDiagonalInverse;
 using internal::GradientReference;
+using internal::SkewPreconditioner;
 
 // The chart scales s_m = 1 / sqrt(h_m) of LbfgsChart::kDiagonal: h the diagonal of the
 // Riemannian Hessian at the start in the skew basis (|h| clamped at 1e-6 of its largest),
@@ -332,6 +334,11 @@ RunInfo CeresTrustRegion(const FunctionalMapProblem& problem, const Eigen::Matri
 // Zhang-Hager reference value) for square X, written with right multiplication:
 //   X(tau) = X (I + tau K)^{-1} (I - tau K),  K = skewpart(X^T G),
 // i.e. Plus(X, -2 tau K) of the Cayley manifold; X'(0) = -2 X K, f'(0) = -2 ||K||^2.
+// Preconditioned (WenYinOptions::precondition, below trust_region.precondition_below):
+// K is replaced by Kp = P^{-1} K, so f'(0) = -2 <K, Kp>, and the BB steps are taken in
+// P's metric from the step sigma = -2 tau Kp and the gradient change gamma = 2 (K' - K)
+// in the skew coordinates: tau = <sigma, P sigma> / <sigma, gamma> (P sigma = -2 tau K)
+// or <sigma, gamma> / <gamma, P^{-1} gamma>.
 RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o,
                Clock::time_point t0) {
   const int k = f.problem->k();
@@ -365,6 +372,30 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
     if (o.trace) out.trace.push_back({SecondsSince(t0), F, g0 > 0 ? gnorm / g0 : 0.0});
   };
   record();
+  // The preconditioner, built at the first point below precondition_below and again
+  // each time the relative gradient has fallen 10x (empty: plain gradient steps).
+  const bool precondition = w.precondition && k >= 2;
+  std::unique_ptr<RiemannianDerivatives> model;
+  SkewPreconditioner Pinv;
+  double built_at = std::numeric_limits<double>::infinity();
+  int rebuilds = 0;
+  Eigen::MatrixXd Kp = K, KP, sigma, Psigma, gamma, Pgamma;
+  auto update_direction = [&] {
+    const double rel = g0 > 0 ? gnorm / g0 : 0.0;
+    if (precondition && rel < o.trust_region.precondition_below && rel <= 0.1 * built_at) {
+      if (!model) model = std::make_unique<RiemannianDerivatives>(*f.problem, o.retraction);
+      model->SetPoint(Eigen::MatrixXd(X));
+      Pinv = EigenbasisDiagonalInverse(*model, o.trust_region);
+      built_at = rel;
+      ++rebuilds;
+    }
+    if (Pinv) {
+      Pinv(K, &Kp);
+    } else {
+      Kp = K;
+    }
+  };
+  update_direction();
   int it = 0;
   while (!done && it < o.max_iterations) {
     if (SecondsSince(t0) > o.max_seconds) {
@@ -375,10 +406,12 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
     XP = X;
     const double FP = F;
     dtXP = dtX;
-    const double deriv = 2.0 * gnorm * gnorm;  // -f'(0)
+    KP = K;
+    const bool preconditioned = static_cast<bool>(Pinv);
+    const double deriv = 2.0 * K.cwiseProduct(Kp).sum();  // -f'(0)
     for (int nls = 0;; ++nls) {
-      const Eigen::MatrixXd step = -2.0 * tau * K;
-      manifold.SkewCoordinates(step, d.data());
+      sigma = -2.0 * tau * Kp;
+      manifold.SkewCoordinates(sigma, d.data());
       manifold.Plus(XP.data(), d.data(), X.data());
       F = f(X, &G);
       if (F <= Cval - w.armijo * tau * deriv || nls >= w.max_backtracks) break;
@@ -389,13 +422,32 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
     gnorm = K.norm();
     dtX = 2.0 * X * K;
     const Eigen::MatrixXd S = X - XP;
-    const Eigen::MatrixXd Y = dtX - dtXP;
-    const double SS = S.squaredNorm(), SY = std::abs(S.cwiseProduct(Y).sum()), YY = Y.squaredNorm();
-    if (SY > 0.0) {
-      tau = (it % 2 == 0) ? SS / SY : SY / YY;
+    const double SS = S.squaredNorm();
+    if (preconditioned) {
+      Psigma = -2.0 * tau * KP;
+      gamma = 2.0 * (K - KP);
+      const double sPs = sigma.cwiseProduct(Psigma).sum();
+      const double sy = std::abs(sigma.cwiseProduct(gamma).sum());
+      double yPy = 0;
+      if (it % 2 != 0 && sy > 0.0) {
+        Pinv(gamma, &Pgamma);
+        yPy = gamma.cwiseProduct(Pgamma).sum();
+      }
+      if (sy > 0.0 && (it % 2 == 0 || yPy > 0.0)) {
+        tau = (it % 2 == 0) ? sPs / sy : sy / yPy;
+      } else {
+        tau = w.initial_step;
+      }
     } else {
-      tau = w.initial_step;
+      const Eigen::MatrixXd Y = dtX - dtXP;
+      const double SY = std::abs(S.cwiseProduct(Y).sum()), YY = Y.squaredNorm();
+      if (SY > 0.0) {
+        tau = (it % 2 == 0) ? SS / SY : SY / YY;
+      } else {
+        tau = w.initial_step;
+      }
     }
+    update_direction();
     tau = std::clamp(tau, 1e-20, 1e20);
     if (o.verbose) LOG(INFO) << "wen-yin iteration " << it << " f " << F << " |grad| " << gnorm;
 
@@ -426,6 +478,7 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   out.C = X;
   out.iterations = it;
   out.gradient_norm = g0 > 0 ? gnorm / g0 : 0.0;
+  if (rebuilds > 0) out.detail = "preconditioned, " + std::to_string(rebuilds) + " builds";
   return out;
 }
 

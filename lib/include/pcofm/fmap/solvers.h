@@ -187,6 +187,10 @@ struct WenYinOptions {
   double backtrack = 0.1;      // delta: step shrink factor
   double memory = 0.85;        // eta: weight of the non-monotone reference value
   int max_backtracks = 10;     // then the step is taken anyway (as in Wen & Yin's code)
+  // From trust_region.precondition_below on, steps along -P^{-1} grad f with the trust
+  // region's eigenbasis-diagonal preconditioner P (rebuilt each time the gradient has
+  // fallen 10x) and preconditioned Barzilai-Borwein steps.
+  bool precondition = true;
 };
 
 template <class Fields>  // pcofm/option_fields.h
@@ -198,6 +202,9 @@ void DeclareFields(Fields& f, WenYinOptions& o) {
   f.Double("memory", &o.memory, "eta: weight of the non-monotone reference value",
            Bounds::Between(0, 1));
   f.Int("max_backtracks", &o.max_backtracks, "then the step is taken anyway", Bounds::AtLeast(0));
+  f.Bool("precondition", &o.precondition,
+         "below trust_region.precondition_below, steps along the eigenbasis-diagonal "
+         "preconditioned gradient");
 }
 
 // riemannian-trust-region: Absil, Baker & Gallivan (2007), Algorithm 10 of Absil,
