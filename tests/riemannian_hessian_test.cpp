@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "pcofm/error.h"
@@ -353,19 +354,25 @@ TEST(RiemannianDerivatives, UserTermsWithAndWithoutAHessian) {
   }
 }
 
+// SetPoint at a random orthogonal C throws pcofm::Error naming `term`, "not finite".
+void ExpectNonFiniteTermNamed(const FunctionalMapProblem& p, const std::string& term,
+                              std::mt19937& rng) {
+  RiemannianDerivatives model(p);
+  try {
+    model.SetPoint(RandomOrthogonal(p.k(), +1, rng));
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.subject(), term);
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RiemannianDerivatives, NonFiniteTermIsNamed) {
   std::mt19937 rng(7);
   const int k = 6;
   FunctionalMapProblem p = PipelineLikeProblem(k, rng);
   p.AddTerm("my_broken_term", std::make_shared<BrokenTerm>(k));
-  RiemannianDerivatives model(p);
-  try {
-    model.SetPoint(RandomOrthogonal(k, +1, rng));
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.subject(), "my_broken_term");
-    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
-  }
+  ExpectNonFiniteTermNamed(p, "my_broken_term", rng);
 }
 
 // An operator term whose value overflows at an orthogonal C is named, though the
@@ -377,14 +384,7 @@ TEST(RiemannianDerivatives, OverflowingOperatorTermIsNamed) {
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(k, k);
   X.topLeftCorner(2, 2) << 0, 1e200, -1e200, 0;
   p.AddOperatorCommutativity("huge", X, X, 1.0);
-  RiemannianDerivatives model(p);
-  try {
-    model.SetPoint(RandomOrthogonal(k, +1, rng));
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.subject(), "huge");
-    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
-  }
+  ExpectNonFiniteTermNamed(p, "huge", rng);
 }
 
 TEST(DerivativeCheck, BuiltInTermsPass) {
