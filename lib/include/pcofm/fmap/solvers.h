@@ -18,7 +18,9 @@
 //                       gives the measured limit).
 //   wen-yin             the feasible Cayley-transform method of Wen & Yin (2013) with
 //                       Barzilai-Borwein steps and the non-monotone (Zhang-Hager)
-//                       curvilinear search: the solver the paper used.
+//                       curvilinear search: the solver the paper used. Below
+//                       trust_region.precondition_below its steps follow -P^{-1} grad f,
+//                       P the trust region's eigenbasis diagonal (wen_yin.precondition).
 //   ls                  unconstrained least squares of Eq. 3 + 4 (no orthogonality).
 //                       When every term folds into the QuadraticForm (descriptor, region,
 //                       laplacian) the problem separates by rows: row i of C solves
