@@ -68,10 +68,17 @@ struct InversePreconditioner {
     Apply(r, &z);
     return z;
   }
+  // The block's coordinates go to single precision divided by their largest magnitude
+  // (the solve is linear; no float overflow or underflow whatever r's scale).
   void Gather(const Eigen::MatrixXd& Z) const {
     coordinates.resize(static_cast<Eigen::Index>(block_pairs.size()));
+    coordinates_scale = 0;
+    for (const auto& [a, b] : block_pairs)
+      coordinates_scale = std::max(coordinates_scale, M_SQRT2 * std::abs(Z(a, b)));
+    const double to_float = coordinates_scale > 0 ? 1.0 / coordinates_scale : 0.0;
     for (size_t i = 0; i < block_pairs.size(); ++i)
-      coordinates(i) = static_cast<float>(M_SQRT2 * Z(block_pairs[i].first, block_pairs[i].second));
+      coordinates(i) =
+          static_cast<float>(to_float * M_SQRT2 * Z(block_pairs[i].first, block_pairs[i].second));
   }
   void Scatter(Eigen::MatrixXd* Z) const {
     const auto L = block_factor.triangularView<Eigen::Lower>();
@@ -79,13 +86,14 @@ struct InversePreconditioner {
     L.adjoint().solveInPlace(coordinates);
     for (size_t i = 0; i < block_pairs.size(); ++i) {
       const auto [a, b] = block_pairs[i];
-      const double x = block_scale * M_SQRT1_2 * coordinates(i);
+      const double x = block_scale * coordinates_scale * M_SQRT1_2 * coordinates(i);
       (*Z)(a, b) = x;
       (*Z)(b, a) = -x;
     }
   }
   mutable Eigen::MatrixXd work, rotated;
   mutable Eigen::VectorXf coordinates;
+  mutable double coordinates_scale = 0;
 };
 
 // B = L L^T: L in B's lower triangle (the upper one is left as it was). False when B
@@ -147,7 +155,8 @@ const char* AddFlatBlock(const RiemannianDerivatives& model, const TrustRegionOp
   std::sort(block.begin(), block.end());
   Eigen::MatrixXd B;
   if (!model.HessianBlock(p->V, block, &B)) return "no closed form for these terms";
-  if (!B.allFinite()) return "not finite";
+  // (NaN fails the test; entries beyond 1e30 would not fit a float.)
+  if (!(B.cwiseAbs().maxCoeff() < 1e30)) return "not finite, or too large for single precision";
   Eigen::MatrixXf Bf = B.cast<float>();
   B.resize(0, 0);
   if (!CholeskyInPlace(&Bf)) return "not positive definite";
