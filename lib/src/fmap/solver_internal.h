@@ -11,8 +11,11 @@
 #include <Eigen/Core>
 
 #include "pcofm/fmap/functional_map.h"
-#include "pcofm/fmap/riemannian_hessian.h"
 #include "pcofm/fmap/solvers.h"
+
+namespace pcofm {
+class RiemannianDerivatives;  // pcofm/fmap/riemannian_hessian.h
+}  // namespace pcofm
 
 namespace pcofm::internal {
 

@@ -379,7 +379,7 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
   SkewPreconditioner Pinv;
   double built_at = std::numeric_limits<double>::infinity();
   int rebuilds = 0;
-  Eigen::MatrixXd Kp = K, KP, sigma, Psigma, gamma, Pgamma;
+  Eigen::MatrixXd Kp = K, KP, sigma, gamma, Pgamma;
   auto update_direction = [&] {
     const double rel = g0 > 0 ? gnorm / g0 : 0.0;
     if (precondition && rel < o.trust_region.precondition_below && rel <= 0.1 * built_at) {
@@ -423,29 +423,27 @@ RunInfo WenYin(Objective f, const Eigen::MatrixXd& start, const SolverOptions& o
     dtX = 2.0 * X * K;
     const Eigen::MatrixXd S = X - XP;
     const double SS = S.squaredNorm();
+    // The BB pair <s, s>, <s, y>, <y, y>: in P's metric from sigma and gamma (with
+    // <sigma, P sigma> = 4 tau^2 <K, Kp> = 2 tau^2 deriv, <y, P^{-1} y> only where used),
+    // else in the ambient coordinates.
+    double ss = SS, sy = 0, yy = 0;
     if (preconditioned) {
-      Psigma = -2.0 * tau * KP;
       gamma = 2.0 * (K - KP);
-      const double sPs = sigma.cwiseProduct(Psigma).sum();
-      const double sy = std::abs(sigma.cwiseProduct(gamma).sum());
-      double yPy = 0;
+      ss = 2.0 * tau * tau * deriv;
+      sy = std::abs(sigma.cwiseProduct(gamma).sum());
       if (it % 2 != 0 && sy > 0.0) {
         Pinv(gamma, &Pgamma);
-        yPy = gamma.cwiseProduct(Pgamma).sum();
-      }
-      if (sy > 0.0 && (it % 2 == 0 || yPy > 0.0)) {
-        tau = (it % 2 == 0) ? sPs / sy : sy / yPy;
-      } else {
-        tau = w.initial_step;
+        yy = gamma.cwiseProduct(Pgamma).sum();
       }
     } else {
       const Eigen::MatrixXd Y = dtX - dtXP;
-      const double SY = std::abs(S.cwiseProduct(Y).sum()), YY = Y.squaredNorm();
-      if (SY > 0.0) {
-        tau = (it % 2 == 0) ? SS / SY : SY / YY;
-      } else {
-        tau = w.initial_step;
-      }
+      sy = std::abs(S.cwiseProduct(Y).sum());
+      yy = Y.squaredNorm();
+    }
+    if (sy > 0.0 && (it % 2 == 0 || yy > 0.0)) {
+      tau = (it % 2 == 0) ? ss / sy : sy / yy;
+    } else {
+      tau = w.initial_step;
     }
     update_direction();
     tau = std::clamp(tau, 1e-20, 1e20);
