@@ -217,17 +217,48 @@ TEST(DetectSymmetry, BentInsectFindsTheMirror) {
   EXPECT_GT(r.orientation_reversal, 0.5);
 }
 
-// The retry of an unreliable map (DetectOptions::retry_unreliable): a reliable map
-// is returned as it is; an unreliable one triggers one more run with a relaxed
-// D_iso bound, and the more confident of the two maps comes back.
-TEST(DetectSymmetry, RetryOnlyWhenUnreliableAndKeepsTheMoreConfidentMap) {
+// The unrefined C2 against ZoomOut's refinement (DetectOptions::zoomout_competes): the
+// map returned is the more confident of the two (ZoomOut's on a tie), with its C2, and
+// refined says which. On the bent insect ZoomOut's restart from the leading block keeps
+// the identity on the abdomen, which lies on the mirror (docs/pipeline.md).
+TEST(DetectSymmetry, UnrefinedMapCompetesWithZoomOut) {
+  const Fixture& f = ManyLimbed("insect");
+  DetectOptions base = SmallOptions();
+  base.zoomout_start_k = DetectOptions().zoomout_start_k;  // 10 (the fixtures' 20 hides it)
+  base.compete_below = 0;  // one candidate: the comparison alone, for a map below
+  base.min_confidence = DetectOptions().compete_below;  // the usual bar, 0.95
+  base.retry_unreliable = false;
+  DetectOptions zoomout = base, unrefined = base;
+  zoomout.zoomout_competes = false;
+  unrefined.refine_zoomout = false;
+  const SymmetryResult z = DetectSymmetry(f.prepared, zoomout);
+  const SymmetryResult u = DetectSymmetry(f.prepared, unrefined);
+  const SymmetryResult r = DetectSymmetry(f.prepared, base);
+  ASSERT_TRUE(z.refined);
+  ASSERT_FALSE(u.refined);
+  ASSERT_LT(z.confidence, base.min_confidence);  // doubtful: else the rival is not converted
+  const bool keep_zoomout = z.confidence >= u.confidence;
+  EXPECT_EQ(r.refined, keep_zoomout);
+  EXPECT_EQ(r.confidence, std::max(z.confidence, u.confidence));
+  EXPECT_EQ(r.vertex_map, keep_zoomout ? z.vertex_map : u.vertex_map);
+  EXPECT_EQ(r.C2.rows(), keep_zoomout ? z.C2.rows() : u.C2.rows());
+  EXPECT_FALSE(keep_zoomout);
+  EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), FractionCorrect(f, z.vertex_map, 0.03));
+}
+
+// The retry of a doubtful map (DetectOptions::retry_unreliable): a confident map is
+// returned as it is; a doubtful one triggers one more run with a relaxed D_iso bound
+// if that bound gives other pairs, and the more confident of the two maps comes back.
+TEST(DetectSymmetry, RetryOnlyWhenDoubtfulAndKeepsTheMoreConfidentMap) {
   const Fixture& f = Animal();
   const SymmetryResult good = DetectSymmetry(f.prepared, SmallOptions());
-  ASSERT_TRUE(good.reliable);
+  ASSERT_GE(good.confidence, SmallOptions().compete_below);
   EXPECT_FALSE(good.retried);
   for (const auto& t : good.timings) EXPECT_NE(t.name, "retry");
 
-  BlobOptions bo;  // seed 2: no symmetry, the map is flagged (confidence ~0)
+  // A blob without symmetry: the map is flagged, and the relaxed bound finds the same
+  // pairs, so nothing runs again.
+  BlobOptions bo;
   bo.target_vertices = 1500;
   bo.seed = 2;
   const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
@@ -238,19 +269,52 @@ TEST(DetectSymmetry, RetryOnlyWhenUnreliableAndKeepsTheMoreConfidentMap) {
   const SymmetryResult once = DetectSymmetry(blob, off);
   ASSERT_FALSE(once.reliable);
   ASSERT_EQ(once.path, "pairs");
-  EXPECT_FALSE(once.retried);
   DetectOptions relaxed = off;
-  relaxed.pairs.max_mean_distortion *= SmallOptions().retry_distortion_factor;
-  const SymmetryResult second = DetectSymmetry(blob, relaxed);
+  relaxed.pairs.max_mean_distortion *= base.retry_distortion_factor;
+  ASSERT_EQ(DetectSymmetry(blob, relaxed).pairs.pairs, once.pairs.pairs);
+  const SymmetryResult same = DetectSymmetry(blob, base);
+  EXPECT_FALSE(same.retried);
+  EXPECT_EQ(same.vertex_map, once.vertex_map);
 
-  const SymmetryResult r = DetectSymmetry(blob, base);
+  // A strongly bent animal under a tight D_iso bound keeps one pair of its two, and its
+  // map falls short of the bar (min_confidence raised to make it doubtful); four times
+  // the bound finds both pairs, and that map is kept.
+  static const Fixture* bent = [] {
+    auto* x = new Fixture;
+    AnimalOptions ao;
+    ao.target_vertices = 2000;
+    x->shape = MakeMirrorAnimal(ao);
+    x->bent =
+        BendNearIsometric(
+            x->shape,
+            {{"front_left_leg", 1.22}, {"hind_right_leg", -1.05}, {"tail", 0.87}, {"neck", 0.52}})
+            .mesh;
+    x->prepared = PrepareShape(x->bent, SmallOptions());
+    return x;
+  }();
+  base.pairs.max_mean_distortion = 0.005;
+  base.retry_distortion_factor = 4;
+  base.min_confidence = 0.999;
+  off = base;
+  off.retry_unreliable = false;
+  const SymmetryResult tight = DetectSymmetry(bent->prepared, off);
+  relaxed = off;
+  relaxed.pairs.max_mean_distortion *= base.retry_distortion_factor;
+  const SymmetryResult second = DetectSymmetry(bent->prepared, relaxed);
+  ASSERT_LT(tight.confidence, base.min_confidence);
+  ASSERT_LT(tight.pairs.pairs.size(), second.pairs.pairs.size());
+  const SymmetryResult r = DetectSymmetry(bent->prepared, base);
   EXPECT_TRUE(r.retried);
-  EXPECT_EQ(r.retry_kept, second.confidence > once.confidence);
-  EXPECT_EQ(r.confidence, std::max(once.confidence, second.confidence));
-  EXPECT_EQ(r.vertex_map, r.retry_kept ? second.vertex_map : once.vertex_map);
+  EXPECT_EQ(r.retry_kept, second.confidence > tight.confidence);
+  EXPECT_EQ(r.confidence, std::max(tight.confidence, second.confidence));
+  EXPECT_EQ(r.vertex_map, r.retry_kept ? second.vertex_map : tight.vertex_map);
   EXPECT_EQ(std::count_if(r.timings.begin(), r.timings.end(),
                           [](const StageTime& t) { return t.name == "retry"; }),
             1);
+  // Doubtful rather than unreliable: below compete_below, above min_confidence.
+  base.min_confidence = 0.5;
+  base.compete_below = 0.999;
+  EXPECT_TRUE(DetectSymmetry(bent->prepared, base).retried);
 }
 
 // compete_below (on by default): a map less confident than the bar makes the other

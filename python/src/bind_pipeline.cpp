@@ -195,6 +195,9 @@ void BindPipeline(py::module_& m) {
       .def_property_readonly("invariant_set",
                              [](const Result& r) { return ToNumpy(r.result.invariant_set.points); })
       .def_property_readonly("path", [](const Result& r) { return r.result.path; })
+      .def_property_readonly(
+          "refined", [](const Result& r) { return r.result.refined; },
+          "whether the map is ZoomOut's (False: the unrefined C2's verified better)")
       .def_property_readonly("confidence", [](const Result& r) { return r.result.confidence; })
       .def_property_readonly("reliable", [](const Result& r) { return r.result.reliable; })
       .def_property_readonly("objective", [](const Result& r) { return r.result.objective; })

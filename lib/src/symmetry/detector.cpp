@@ -130,8 +130,9 @@ struct SymmetryDetector::Shared {
   };
   // Both read and replaced with std::atomic_load / std::atomic_store.
   mutable std::shared_ptr<const VotingFields> voting_fields;
-  // ConvertMap's search structures (fmap/map_conversion.h), the last built.
-  mutable std::shared_ptr<const internal::MapConversion> conversion;
+  // ConvertMap's search structures (fmap/map_conversion.h), the last built at the
+  // basis's size ([0], ZoomOut's maps) and at any smaller size ([1], an unrefined C2).
+  mutable std::shared_ptr<const internal::MapConversion> conversion[2];
 };
 
 SymmetryDetector::SymmetryDetector(const PreparedShape* shape, DetectOptions options,
@@ -443,8 +444,9 @@ Eigen::MatrixXd SymmetryDetector::RefineZoomOut(const Eigen::MatrixXd& C) const 
 
 std::shared_ptr<const internal::MapConversion> SymmetryDetector::Conversion(
     int k, const std::vector<RegionPair>& regions) const {
-  const std::shared_ptr<const internal::MapConversion> last =
-      std::atomic_load(&shared_->conversion);
+  std::shared_ptr<const internal::MapConversion>& slot =
+      shared_->conversion[k == shape_->basis.k() ? 0 : 1];
+  const std::shared_ptr<const internal::MapConversion> last = std::atomic_load(&slot);
   if (last != nullptr && last->k() == k &&
       last->restrict_to_parts() == options_.restrict_to_parts &&
       internal::SameSearchRegions(last->regions(), regions))
@@ -457,7 +459,7 @@ std::shared_ptr<const internal::MapConversion> SymmetryDetector::Conversion(
                     : internal::MakeSpectralSearch(shape_->basis, k, shape_->F, co);
   auto built = std::make_shared<const internal::MapConversion>(std::move(search), regions,
                                                                options_.restrict_to_parts);
-  std::atomic_store(&shared_->conversion, built);
+  std::atomic_store(&slot, built);
   return built;
 }
 

@@ -150,12 +150,18 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 
 namespace {
 
-// A candidate's map C2 cannot beat prune_below: the upper bound of its confidence,
-// estimated on a sample of faces, is below it. Then *result gets the estimates.
-bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2,
+// A candidate's map C2 (and its unrefined rival, if not empty) cannot beat prune_below:
+// the upper bound of each one's confidence, estimated on a sample of faces, is below it.
+// Then *result gets the better estimate.
+bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2, const Eigen::MatrixXd& unrefined,
            const std::vector<RegionPair>& reliable, double prune_below, SymmetryResult* result) {
-  const SampledVerification sampled = d.EstimateVerification(C2, reliable);
+  SampledVerification sampled = d.EstimateVerification(C2, reliable);
   if (!(sampled.confidence_bound < prune_below)) return false;
+  if (unrefined.size() > 0) {
+    const SampledVerification rival = d.EstimateVerification(unrefined, reliable);
+    if (!(rival.confidence_bound < prune_below)) return false;
+    if (rival.estimate.confidence > sampled.estimate.confidence) sampled = rival;
+  }
   result->confidence = sampled.estimate.confidence;
   result->involution_rate = sampled.estimate.involution_rate;
   result->distortion = sampled.estimate.distortion;
@@ -258,16 +264,20 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
     throw Error("mesh", "the invariant set holds no symmetric pair and the fallback is disabled");
   }
 
-  // --- refine: ZoomOut from the leading block of C2 up to k.
+  // --- refine: ZoomOut from the leading block of C2 up to k; with zoomout_competes the
+  // unrefined C2 is kept as the rival map.
+  Eigen::MatrixXd unrefined;
   if (o.refine_zoomout && o.zoomout_start_k < ctx.basis.k()) {
+    if (o.zoomout_competes) unrefined = C2;
     C2 = d.RefineZoomOut(C2);
+    result.refined = true;
     clock.End("zoomout");
   }
   result.C2 = C2;
 
   if (pruned != nullptr) *pruned = false;
   if (prune_below > 0) {
-    const bool cut = Prune(d, C2, reliable, prune_below, &result);
+    const bool cut = Prune(d, C2, unrefined, reliable, prune_below, &result);
     clock.End("estimate_verification");
     if (cut) {
       if (pruned != nullptr) *pruned = true;
@@ -277,11 +287,27 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   }
 
   // --- 3.1 ConvertMap.
-  const std::vector<int> T = d.ConvertMap(C2, reliable);
+  std::vector<int> T = d.ConvertMap(C2, reliable);
   clock.End("convert_map");
 
   // --- verify.
-  const MapVerification check = d.Verify(T);
+  MapVerification check = d.Verify(T);
+  clock.End("verify");
+
+  // --- the unrefined map against a doubtful ZoomOut map: converted only if its estimated
+  // confidence can beat the refined map's; kept only if it verifies better.
+  if (unrefined.size() > 0 && check.confidence < std::max(o.compete_below, o.min_confidence) &&
+      d.EstimateVerification(unrefined, reliable).confidence_bound > check.confidence) {
+    std::vector<int> T_unrefined = d.ConvertMap(unrefined, reliable);
+    const MapVerification check_unrefined = d.Verify(T_unrefined);
+    if (check_unrefined.confidence > check.confidence) {
+      T = std::move(T_unrefined);
+      check = check_unrefined;
+      result.C2 = std::move(unrefined);
+      result.refined = false;
+    }
+  }
+  if (unrefined.size() > 0) clock.End("unrefined_map");
   result.involution_rate = check.involution_rate;
   result.distortion = check.distortion;
   result.orientation_reversal = check.orientation_reversal;
@@ -290,7 +316,6 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   result.regions = reliable;
   result.vertex_map = T;
   result.pairs = std::move(P1);
-  clock.End("verify");
 
   // --- back to the input numbering (and the pieces clean-up dropped).
   const bool mapped_separate = ToInputNumbering(ctx, o, &result);
@@ -477,17 +502,24 @@ SymmetryResult DetectWithRetry(const SymmetryDetector& d) {
   const DetectOptions& o = d.options();
   const auto t_total = Clock::now();
   SymmetryResult first = DetectOnce(d);
-  if (!o.retry_unreliable || first.reliable || first.path != "pairs" ||
-      o.pairs.selection != PairSelection::kLargestInvolution)
+  if (!o.retry_unreliable || first.confidence >= std::max(o.min_confidence, o.compete_below) ||
+      first.path != "pairs" || o.pairs.selection != PairSelection::kLargestInvolution)
     return first;
-  // The map failed its own check. The usual cause is a D_iso bound that rejected the
-  // full reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run
-  // again from step 1.2 with the bound relaxed and keep the more confident map.
+  // The map is doubtful. The usual cause is a D_iso bound that rejected the full
+  // reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run again from
+  // step 1.2 with the bound relaxed and keep the more confident map. The same pairs
+  // would give the same map.
   DetectOptions relaxed = o;
   relaxed.pairs.max_mean_distortion *= o.retry_distortion_factor;
   relaxed.progress = nullptr;
   const auto t_retry = Clock::now();
-  SymmetryResult second = DetectOnce(d.WithOptions(relaxed));
+  const SymmetryDetector d_relaxed = d.WithOptions(relaxed);
+  SymmetricPairs P1 = d_relaxed.EstablishPairs();
+  const SymmetricPairs P1_first = d.EstablishPairs();
+  if (P1.pairs == P1_first.pairs && P1.stationary == P1_first.stationary) return first;
+  const double pairs_seconds = Seconds(t_retry);
+  const std::vector<SymmetricPairs> hypotheses = Hypotheses(d_relaxed, P1);
+  SymmetryResult second = DetectFromPairs(d_relaxed, std::move(P1), hypotheses, pairs_seconds);
   const double retry_seconds = Seconds(t_retry);
   if (o.progress) o.progress("retry", retry_seconds);
   const bool keep_second = second.confidence > first.confidence;

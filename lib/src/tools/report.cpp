@@ -123,6 +123,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["distortion"] = r.distortion;
   j["reliable"] = r.reliable;
   j["path"] = r.path;
+  j["refined"] = r.refined;
   j["retry"] = {{"ran", r.retried}, {"kept", r.retry_kept}};
   j["fallback_used"] = r.path == "fallback";
   j["hypothesis"] = r.hypothesis;

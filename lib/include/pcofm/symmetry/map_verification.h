@@ -15,7 +15,7 @@
 //                         faces map onto faces (too noisy to tell)
 //   confidence = involution_rate x clamp(1.5 - distortion D / eps, 0, 1)
 //                x clamp((orientation_reversal - 0.5) / 0.4, 0, 1), in [0, 1];
-//   reliable = confidence >= min_confidence (DetectOptions::min_confidence, 0.5).
+//   reliable = confidence >= min_confidence (DetectOptions::min_confidence, 0.7).
 // A correct map is noisy at the eps scale (TOSCA wolf2 and dog5, 99.5-100% of the
 // benchmark points right: T(T(v)) within eps for 96-97% of v, distortion 0.33-0.39
 // eps), while a map that swaps a limb wrongly is off by a limb's length, many eps.
@@ -39,7 +39,7 @@ struct MapVerification {
 
 // V: #V x 3 at unit area; D: the maximum geodesic distance of V (agd.max_geodesic_distance).
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
-                          double D, const std::vector<int>& T, double min_confidence = 0.5);
+                          double D, const std::vector<int>& T, double min_confidence = 0.7);
 
 // The same measures estimated on a sample, for T known (>= 0) only on the AGD sources,
 // on the vertices of `faces` (rows of F) and on those vertices' images (-1 elsewhere,
@@ -59,7 +59,7 @@ struct SampledVerification {
 };
 SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                       const AgdResult& agd, double D, const std::vector<int>& T,
-                                      const std::vector<int>& faces, double min_confidence = 0.5);
+                                      const std::vector<int>& faces, double min_confidence = 0.7);
 // The vertices VerifyMapOnSample needs T at, before their images: the sources and the
 // vertices of `faces`, sorted, without repeats.
 std::vector<int> SampleVertices(const Eigen::MatrixXi& F, const AgdResult& agd,

@@ -119,18 +119,28 @@ struct DetectOptions {
   int min_pairs = 1;  // fewer pairs than this: fallback path
   bool refine_zoomout = true;
   int zoomout_start_k = 10;  // ZoomOut of C2 from this size up to basis.k
+  // C2's own map competes with its ZoomOut refinement: when the refined map is doubtful
+  // (confidence below max(compete_below, min_confidence)), the unrefined C2 is converted
+  // too (if its confidence, estimated on a sample, can beat the refined one's), and the
+  // more confident map is kept (ties keep ZoomOut's). ZoomOut restarts from C2's leading 10 x 10
+  // block, which on a part that lies on the mirror (a tail, an abdomen, a torso) cannot tell a
+  // point from its image: the refined map can keep the identity there, and the verification sees
+  // it.
+  bool zoomout_competes = true;
   int zoomout_step = 5;
   int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;        // ConvertMap searches parts in their partner part
   SeparatePartsOptions separate_parts;  // the dropped pieces (separate_parts.enabled)
   // A map whose confidence is below min_confidence is unreliable: SymmetryResult::
   // reliable is false and `pcofm detect` exits 3. docs/RESULTS.md tabulates the
-  // fraction of correct maps per confidence bin on TOSCA and SCAPE, to choose it by.
-  double min_confidence = 0.5;
-  // An unreliable map (path "pairs", selection "largest") is
-  // computed again from step 1.2 with pairs.max_mean_distortion x
-  // retry_distortion_factor; the more confident of the two is returned
-  // (SymmetryResult::retried / retry_kept).
+  // fraction of correct maps per confidence bin on TOSCA and SCAPE, to choose it by;
+  // docs/pipeline.md ("A confidence you can act on") how 0.7 was chosen.
+  double min_confidence = 0.7;
+  // An unreliable or doubtful map (path "pairs", selection "largest", confidence below
+  // max(min_confidence, compete_below)) is computed again from step 1.2 with
+  // pairs.max_mean_distortion x retry_distortion_factor, unless the relaxed bound gives
+  // the same P1; the more confident of the two is returned (SymmetryResult::retried /
+  // retry_kept).
   bool retry_unreliable = true;
   double retry_distortion_factor = 1.5;
   // Several symmetries: up to this many distinct intrinsic reflections, most confident
@@ -211,6 +221,8 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Bool("use_fallback", &o.use_fallback, "sign-pattern start when no pair is found");
   f.Int("min_pairs", &o.min_pairs, "fewer symmetric pairs: fallback", Bounds::AtLeast(0));
   f.Bool("refine_zoomout", &o.refine_zoomout, "ZoomOut refinement of C2");
+  f.Bool("zoomout_competes", &o.zoomout_competes,
+         "the unrefined C2's map competes with ZoomOut's; the more confident is kept");
   f.Int("zoomout_start_k", &o.zoomout_start_k, "ZoomOut starts from this leading block",
         Bounds::AtLeast(1));
   f.Int("zoomout_step", &o.zoomout_step, "basis functions added per ZoomOut step",
@@ -222,7 +234,7 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Double("min_confidence", &o.min_confidence,
            "a map below this confidence is unreliable (exit 3; retried)", Bounds::Between(0, 1));
   f.Bool("retry_unreliable", &o.retry_unreliable,
-         "an unreliable map: run again with a relaxed D_iso bound, keep the better");
+         "an unreliable or doubtful map: run again with a relaxed D_iso bound, keep the better");
   f.Double("retry_distortion_factor", &o.retry_distortion_factor,
            "the retry's pairs.max_mean_distortion factor", Bounds::Positive());
   f.Double("compete_below", &o.compete_below,
@@ -269,8 +281,10 @@ struct FoundSymmetry {
 struct SymmetryResult {
   std::vector<int> vertex_map;  // #V (input numbering): T[v]
   // C1: min(solve_k, k) square on the "pairs" path (the fallback start on "fallback");
-  // C2: k x k after ZoomOut (without it, C1's size).
+  // C2: k x k after ZoomOut (without it, or if the unrefined map verified better, the
+  // size Eq. 6 was solved at: refined is false).
   Eigen::MatrixXd C1, C2;
+  bool refined = false;                // the map returned is ZoomOut's
   InvariantSet invariant_set;          // vertex ids in the input numbering
   SymmetricPairs pairs;                // P1 (input numbering)
   std::vector<ElectorGroup> electors;  // P_V (input numbering)
