@@ -215,8 +215,12 @@ def moved(res, a, b):
 
 
 def confident_wrong(res, method):
-    """Maps at or below 75% that exit 0 (confidence >= min_confidence, 0.5)."""
-    return sum(rate(x, method) <= 0.75 and x["methods"][method].get("confidence", 0) >= 0.5
+    """Maps at or below 75% that exit 0: the run's own reliable flag (confidence >=
+    min_confidence), or confidence >= 0.5 (the default until December 21) where a run
+    did not record it."""
+    def exits_0(m):
+        return m["reliable"] if "reliable" in m else m.get("confidence", 0) >= 0.5
+    return sum(rate(x, method) <= 0.75 and exits_0(x["methods"][method])
                for x in res["shapes"] if method in x["methods"])
 
 
@@ -283,7 +287,7 @@ def confidence_tables(runs, w):
     for t in CONF_THRESHOLDS:
         cw = sum(1 for conf, c in allobs if not c and conf >= t)
         cf = sum(1 for conf, c in allobs if c and conf < t)
-        mark = " (default)" if t == 0.5 else ""
+        mark = " (default)" if t == 0.7 else ""
         w(f"| {t:.2f}{mark} | {cw} / {wrong} | {cf} / {right} ({100.0 * cf / max(right, 1):.1f}%) |")
     w("")
 
@@ -307,7 +311,13 @@ def basis_note(runs):
                 "96.55%, TOSCA Kim 96.96% -> 97.00%, SCAPE unchanged). They also predate "
                 "`solve_k` = 50 (since December 21 C1 and C2 are solved on Eq. 6's leading "
                 "50 x 50 block; docs/pipeline.md, section 1.4, has the two side by side: "
-                "TOSCA U 96.57% -> 96.49%, TOSCA Kim 97.00% -> 96.85%, SCAPE 93.27% both).\n")
+                "TOSCA U 96.57% -> 96.49%, TOSCA Kim 97.00% -> 96.85%, SCAPE 93.27% both), "
+                "and the unrefined map competing with a doubtful ZoomOut map, the retry of a "
+                "doubtful map and `min_confidence` = 0.7 (December 21; docs/pipeline.md has "
+                "them side by side with the run before: SCAPE 93.27% (64/71) -> 95.93% "
+                "(68/71), TOSCA Kim 96.85% -> 97.44% (78/80), TOSCA U 96.49% -> 97.07% "
+                "(75/76), and the confidence bins of those maps, with no confident wrong "
+                "answer at 0.7).\n")
     parts = ", ".join(f"{b} on {n}" for b, n in sorted(counts.items()))
     return f"Eigenbasis of the default method's runs: {parts} shapes (docs/geometry.md).\n"
 
@@ -422,7 +432,7 @@ def main():
           "(`compete_below`, docs/pipeline.md); `compete_below=0` is the one answer of "
           "Algorithm 1 (the default until December 2026). Same runs, same shapes. A "
           "confident wrong answer is a map at or below 75% that exits 0 (confidence >= "
-          "`min_confidence`, 0.5). Times: load + preparation + the method, per shape.\n")
+          "`min_confidence`: 0.5 until December 21, 0.7 since). Times: load + preparation + the method, per shape.\n")
         w("| run | ours rate | one answer rate | ours mesh | one answer mesh | shapes that "
           "competed | shapes +5 pts | shapes -5 pts | confident wrong: ours | one answer "
           "| median s: ours | one answer | sum min: ours | one answer |")
