@@ -152,13 +152,16 @@ namespace {
 
 // A candidate's map C2 (and its unrefined rival, if not empty) cannot beat prune_below:
 // the upper bound of each one's confidence, estimated on a sample of faces, is below it.
-// Then *result gets the better estimate.
+// Then *result gets the better estimate. The rival's estimate, if made, goes to
+// *rival_bound (its confidence bound) for the rival's own test after the conversion.
 bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2, const Eigen::MatrixXd& unrefined,
-           const std::vector<RegionPair>& reliable, double prune_below, SymmetryResult* result) {
+           const std::vector<RegionPair>& reliable, double prune_below, SymmetryResult* result,
+           double* rival_bound) {
   SampledVerification sampled = d.EstimateVerification(C2, reliable);
   if (!(sampled.confidence_bound < prune_below)) return false;
   if (unrefined.size() > 0) {
     const SampledVerification rival = d.EstimateVerification(unrefined, reliable);
+    *rival_bound = rival.confidence_bound;
     if (!(rival.confidence_bound < prune_below)) return false;
     if (rival.estimate.confidence > sampled.estimate.confidence) sampled = rival;
   }
@@ -276,8 +279,9 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   result.C2 = C2;
 
   if (pruned != nullptr) *pruned = false;
+  double rival_bound = -1;  // the unrefined map's sampled confidence bound, once estimated
   if (prune_below > 0) {
-    const bool cut = Prune(d, C2, unrefined, reliable, prune_below, &result);
+    const bool cut = Prune(d, C2, unrefined, reliable, prune_below, &result, &rival_bound);
     clock.End("estimate_verification");
     if (cut) {
       if (pruned != nullptr) *pruned = true;
@@ -297,7 +301,9 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   // --- the unrefined map against a doubtful ZoomOut map: converted only if its estimated
   // confidence can beat the refined map's; kept only if it verifies better.
   if (unrefined.size() > 0 && check.confidence < std::max(o.compete_below, o.min_confidence) &&
-      d.EstimateVerification(unrefined, reliable).confidence_bound > check.confidence) {
+      (rival_bound >= 0
+           ? rival_bound
+           : d.EstimateVerification(unrefined, reliable).confidence_bound) > check.confidence) {
     std::vector<int> T_unrefined = d.ConvertMap(unrefined, reliable);
     const MapVerification check_unrefined = d.Verify(T_unrefined);
     if (check_unrefined.confidence > check.confidence) {
