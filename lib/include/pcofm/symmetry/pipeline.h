@@ -122,10 +122,10 @@ struct DetectOptions {
   // C2's own map competes with its ZoomOut refinement: when the refined map is doubtful
   // (confidence below max(compete_below, min_confidence)), the unrefined C2 is converted
   // too (if its confidence, estimated on a sample, can beat the refined one's), and the
-  // more confident map is kept (ties keep ZoomOut's). ZoomOut restarts from C2's leading 10 x 10
-  // block, which on a part that lies on the mirror (a tail, an abdomen, a torso) cannot tell a
-  // point from its image: the refined map can keep the identity there, and the verification sees
-  // it.
+  // more confident map is kept (ties keep ZoomOut's). ZoomOut restarts from C2's leading
+  // 10 x 10 block, which on a part that lies on the mirror (a tail, an abdomen, a torso)
+  // cannot tell a point from its image: the refined map can keep the identity there,
+  // and the verification sees it.
   bool zoomout_competes = true;
   int zoomout_step = 5;
   int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
