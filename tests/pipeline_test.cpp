@@ -40,17 +40,27 @@ DetectOptions SmallOptions() {
   return o;
 }
 
+// The 2,000-vertex mirror animal, bent as given and prepared (a leak on purpose: fixtures
+// live to the end).
+Fixture* BentAnimal(const std::vector<Bend>& bends) {
+  auto* x = new Fixture;
+  AnimalOptions ao;
+  ao.target_vertices = 2000;
+  x->shape = MakeMirrorAnimal(ao);
+  x->bent = BendNearIsometric(x->shape, bends).mesh;
+  x->prepared = PrepareShape(x->bent, SmallOptions());
+  return x;
+}
+
 const Fixture& Animal() {
-  static const Fixture* f = [] {
-    auto* x = new Fixture;
-    AnimalOptions ao;
-    ao.target_vertices = 2000;
-    x->shape = MakeMirrorAnimal(ao);
-    x->bent =
-        BendNearIsometric(x->shape, {{"front_left_leg", 0.5}, {"tail", 0.6}, {"neck", 0.3}}).mesh;
-    x->prepared = PrepareShape(x->bent, SmallOptions());
-    return x;
-  }();
+  static const Fixture* f = BentAnimal({{"front_left_leg", 0.5}, {"tail", 0.6}, {"neck", 0.3}});
+  return *f;
+}
+
+// Bent far more, and on both sides: a full reflection of the invariant set costs more.
+const Fixture& StronglyBentAnimal() {
+  static const Fixture* f = BentAnimal(
+      {{"front_left_leg", 1.22}, {"hind_right_leg", -1.05}, {"tail", 0.87}, {"neck", 0.52}});
   return *f;
 }
 
@@ -279,19 +289,7 @@ TEST(DetectSymmetry, RetryOnlyWhenDoubtfulAndKeepsTheMoreConfidentMap) {
   // A strongly bent animal under a tight D_iso bound keeps one pair of its two, and its
   // map falls short of the bar (min_confidence raised to make it doubtful); four times
   // the bound finds both pairs, and that map is kept.
-  static const Fixture* bent = [] {
-    auto* x = new Fixture;
-    AnimalOptions ao;
-    ao.target_vertices = 2000;
-    x->shape = MakeMirrorAnimal(ao);
-    x->bent =
-        BendNearIsometric(
-            x->shape,
-            {{"front_left_leg", 1.22}, {"hind_right_leg", -1.05}, {"tail", 0.87}, {"neck", 0.52}})
-            .mesh;
-    x->prepared = PrepareShape(x->bent, SmallOptions());
-    return x;
-  }();
+  const Fixture* bent = &StronglyBentAnimal();
   base.pairs.max_mean_distortion = 0.005;
   base.retry_distortion_factor = 4;
   base.min_confidence = 0.999;
