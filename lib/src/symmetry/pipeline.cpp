@@ -300,7 +300,8 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
 
   // --- the unrefined map against a doubtful ZoomOut map: converted only if its estimated
   // confidence can beat the refined map's; kept only if it verifies better.
-  if (unrefined.size() > 0 && check.confidence < std::max(o.compete_below, o.min_confidence) &&
+  const bool has_rival = unrefined.size() > 0;
+  if (has_rival && check.confidence < std::max(o.compete_below, o.min_confidence) &&
       (rival_bound >= 0
            ? rival_bound
            : d.EstimateVerification(unrefined, reliable).confidence_bound) > check.confidence) {
@@ -313,7 +314,7 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
       result.refined = false;
     }
   }
-  if (unrefined.size() > 0) clock.End("unrefined_map");
+  if (has_rival) clock.End("unrefined_map");
   result.involution_rate = check.involution_rate;
   result.distortion = check.distortion;
   result.orientation_reversal = check.orientation_reversal;
