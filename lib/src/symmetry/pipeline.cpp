@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <tuple>
 #include <unordered_map>
 
@@ -150,13 +151,17 @@ SymmetryResult DetectSymmetry(const Mesh& mesh, const DetectOptions& o) {
 
 namespace {
 
+// A map below this is doubtful: the unrefined map competes with it, the retry runs
+// (and, in DetectSymmetry, below compete_below the other candidates compete).
+double DoubtfulBelow(const DetectOptions& o) { return std::max(o.compete_below, o.min_confidence); }
+
 // A candidate's map C2 (and its unrefined rival, if not empty) cannot beat prune_below:
 // the upper bound of each one's confidence, estimated on a sample of faces, is below it.
 // Then *result gets the better estimate. The rival's estimate, if made, goes to
 // *rival_bound (its confidence bound) for the rival's own test after the conversion.
 bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2, const Eigen::MatrixXd& unrefined,
            const std::vector<RegionPair>& reliable, double prune_below, SymmetryResult* result,
-           double* rival_bound) {
+           std::optional<double>* rival_bound) {
   SampledVerification sampled = d.EstimateVerification(C2, reliable);
   if (!(sampled.confidence_bound < prune_below)) return false;
   if (unrefined.size() > 0) {
@@ -279,7 +284,7 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   result.C2 = C2;
 
   if (pruned != nullptr) *pruned = false;
-  double rival_bound = -1;  // the unrefined map's sampled confidence bound, once estimated
+  std::optional<double> rival_bound;  // the unrefined map's sampled confidence bound
   if (prune_below > 0) {
     const bool cut = Prune(d, C2, unrefined, reliable, prune_below, &result, &rival_bound);
     clock.End("estimate_verification");
@@ -301,10 +306,9 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   // --- the unrefined map against a doubtful ZoomOut map: converted only if its estimated
   // confidence can beat the refined map's; kept only if it verifies better.
   const bool has_rival = unrefined.size() > 0;
-  if (has_rival && check.confidence < std::max(o.compete_below, o.min_confidence) &&
-      (rival_bound >= 0
-           ? rival_bound
-           : d.EstimateVerification(unrefined, reliable).confidence_bound) > check.confidence) {
+  if (has_rival && check.confidence < DoubtfulBelow(o) &&
+      (rival_bound ? *rival_bound : d.EstimateVerification(unrefined, reliable).confidence_bound) >
+          check.confidence) {
     std::vector<int> T_unrefined = d.ConvertMap(unrefined, reliable);
     const MapVerification check_unrefined = d.Verify(T_unrefined);
     if (check_unrefined.confidence > check.confidence) {
@@ -338,10 +342,8 @@ std::vector<SymmetricPairs> Hypotheses(const SymmetryDetector& d, const Symmetri
   return out;
 }
 
-SymmetryResult DetectOnce(const SymmetryDetector& d) {
-  const auto t = Clock::now();
-  SymmetricPairs P1 = d.EstablishPairs();
-  const double pairs_seconds = Seconds(t);
+// Algorithm 1 from step 1.3 on, for the P1 that EstablishPairs gave in pairs_seconds.
+SymmetryResult DetectOnce(const SymmetryDetector& d, SymmetricPairs P1, double pairs_seconds) {
   const std::vector<SymmetricPairs> hypotheses = Hypotheses(d, P1);
   return DetectFromPairs(d, std::move(P1), hypotheses, pairs_seconds);
 }
@@ -508,9 +510,12 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
 SymmetryResult DetectWithRetry(const SymmetryDetector& d) {
   const DetectOptions& o = d.options();
   const auto t_total = Clock::now();
-  SymmetryResult first = DetectOnce(d);
-  if (!o.retry_unreliable || first.confidence >= std::max(o.min_confidence, o.compete_below) ||
-      first.path != "pairs" || o.pairs.selection != PairSelection::kLargestInvolution)
+  SymmetricPairs P1 = d.EstablishPairs();
+  const std::vector<std::pair<int, int>> first_pairs = P1.pairs;
+  const std::vector<int> first_stationary = P1.stationary;
+  SymmetryResult first = DetectOnce(d, std::move(P1), Seconds(t_total));
+  if (!o.retry_unreliable || first.confidence >= DoubtfulBelow(o) || first.path != "pairs" ||
+      o.pairs.selection != PairSelection::kLargestInvolution)
     return first;
   // The map is doubtful. The usual cause is a D_iso bound that rejected the full
   // reflection of a deformed pose (docs/pipeline.md, "Where it fails"): run again from
@@ -521,12 +526,9 @@ SymmetryResult DetectWithRetry(const SymmetryDetector& d) {
   relaxed.progress = nullptr;
   const auto t_retry = Clock::now();
   const SymmetryDetector d_relaxed = d.WithOptions(relaxed);
-  SymmetricPairs P1 = d_relaxed.EstablishPairs();
-  const SymmetricPairs P1_first = d.EstablishPairs();
-  if (P1.pairs == P1_first.pairs && P1.stationary == P1_first.stationary) return first;
-  const double pairs_seconds = Seconds(t_retry);
-  const std::vector<SymmetricPairs> hypotheses = Hypotheses(d_relaxed, P1);
-  SymmetryResult second = DetectFromPairs(d_relaxed, std::move(P1), hypotheses, pairs_seconds);
+  P1 = d_relaxed.EstablishPairs();
+  if (P1.pairs == first_pairs && P1.stationary == first_stationary) return first;
+  SymmetryResult second = DetectOnce(d_relaxed, std::move(P1), Seconds(t_retry));
   const double retry_seconds = Seconds(t_retry);
   if (o.progress) o.progress("retry", retry_seconds);
   const bool keep_second = second.confidence > first.confidence;
