@@ -46,6 +46,11 @@ void PrintHelp(std::ostream& os) {
 
 #ifdef PCOFM_HAVE_OPENBLAS
 extern "C" void openblas_set_num_threads(int);
+// OpenBLAS's pthread build (Debian's default) starts its worker threads when it is
+// loaded, and each spins (sched_yield) for its timeout, about 0.1 s, before it sleeps:
+// on 2 cores that is a core taken from the first stages. Stopping the workers ends it.
+// Weak: the serial and OpenMP builds of OpenBLAS may not have the symbol.
+extern "C" int blas_thread_shutdown_(void) __attribute__((weak));
 #endif
 
 int main(int argc, char** argv) {
@@ -53,6 +58,7 @@ int main(int argc, char** argv) {
   // One BLAS thread: the pipeline runs its stages (and bench its jobs) on the cores,
   // and the k x k products are too small to split (cmake/blas.cmake).
   openblas_set_num_threads(1);
+  if (blas_thread_shutdown_ != nullptr) blas_thread_shutdown_();
 #endif
   // Verbosity: -v / --verbose (1), -vv (2), or PCOFM_VERBOSE=N; the flags are taken
   // out of the arguments wherever they are. 0: warnings and errors only; 1: glog INFO

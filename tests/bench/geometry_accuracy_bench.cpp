@@ -154,6 +154,10 @@ BENCHMARK(BM_SdfFidelity)
     ->Args({8000, 10})
     ->Args({16000, 5})
     ->Args({32000, 10})
+    ->Args({4000, 10})
+    ->Args({2000, 10})
+    ->Args({1000, 10})
+    ->Args({4000, 5})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

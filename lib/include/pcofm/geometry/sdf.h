@@ -17,9 +17,10 @@
 //    edges (multi-source Dijkstra, so values never leak across a thin gap between
 //    two fingers), then `smoothing_iterations` rounds of neighbour averaging
 //    replace CGAL's bilateral filter. On TOSCA michael0 (105k faces) the defaults
-//    (16000 samples, 10 rays) take 1.0 s of CPU against 17.7 s for CGAL's 25 rays
-//    on every face, with correlation 0.98 and mean absolute difference 0.024 to it
-//    (docs/geometry.md).
+//    (2000 samples, 10 rays) take 0.21 s of CPU against 17.7 s for CGAL's 25 rays
+//    on every face, with correlation 0.94 and mean absolute difference 0.046 to it;
+//    the pipeline's threshold eps_SDF moves from CGAL's 0.667 to 0.631, and the
+//    TOSCA and SCAPE rates are those of 4000 samples, shape by shape (docs/geometry.md).
 // Results do not depend on the thread count.
 //
 // Faces are oriented consistently and outward first (see ToCgalMesh); the mesh
@@ -35,7 +36,7 @@ struct SdfOptions {
   int num_rays = 10;  // CGAL's default is 25
   double cone_angle = 2.0 * 3.14159265358979323846 / 3.0;
   bool postprocess = true;        // every-face mode: CGAL's bilateral smoothing
-  int max_samples = 4000;         // faces that cast rays; 0 = every face (CGAL's sdf_values)
+  int max_samples = 2000;         // faces that cast rays; 0 = every face (CGAL's sdf_values)
   int smoothing_iterations = 10;  // sampled mode: rounds of neighbour averaging
 };
 
