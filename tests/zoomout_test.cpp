@@ -126,6 +126,35 @@ TEST(ZoomOut, OrthogonalStepsAndStartIterations) {
             1e-12);
 }
 
+TEST(ZoomOut, SymmetricStepsAreTheSymmetricPartOfThePlainFit) {
+  // A noisy basis of an exact involution: the nearest-neighbour map of one step from the
+  // true leading block is the same with and without `symmetric`, so the symmetric fit is
+  // the symmetric part of the plain one, and (the true C being symmetric, and the
+  // symmetric part an orthogonal projection) no farther from the truth.
+  std::mt19937 rng(11);
+  const int k = 12;
+  Involution s = MakeInvolution(90, k, rng);
+  s.phi += 0.01 * Gaussian(180, k, rng);
+  ZoomOutLoopOptions plain;
+  plain.iterations_at_start = 1;
+  ZoomOutLoopOptions sym = plain;
+  sym.symmetric = true;
+  const ZoomOutRun p = ZoomOutOnSample(s.C, s.phi, {}, k, plain);
+  const ZoomOutRun q = ZoomOutOnSample(s.C, s.phi, {}, k, sym);
+  ASSERT_EQ(p.map, q.map);
+  EXPECT_GT((p.C - p.C.transpose()).norm(), 1e-4);  // the plain fit is not symmetric
+  EXPECT_EQ((q.C - q.C.transpose()).norm(), 0.0);
+  EXPECT_LT((q.C - 0.5 * (p.C + p.C.transpose())).norm(), 1e-12);
+  EXPECT_LT((q.C - s.C).norm(), (p.C - s.C).norm());
+  // Grown from a 3 x 3 block, every step's C is symmetric; the exact involution is still
+  // recovered from its clean basis.
+  const Involution clean = MakeInvolution(80, k, rng);
+  sym.iterations_at_start = 0;
+  sym.step = 3;
+  const ZoomOutRun grown = ZoomOutOnSample(clean.C.topLeftCorner(3, 3), clean.phi, {}, k, sym);
+  EXPECT_LT((grown.C - clean.C).norm(), 1e-10);
+}
+
 TEST(ZoomOut, RejectsInconsistentSizes) {
   std::mt19937 rng(1);
   const Involution s = MakeInvolution(10, 6, rng);

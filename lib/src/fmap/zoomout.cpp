@@ -68,6 +68,7 @@ ZoomOutRun ZoomOutOnSample(const Eigen::MatrixXd& C0, const Eigen::MatrixXd& phi
     if (sqrt_w.size() != 0) target = sqrt_w.asDiagonal() * target;
     const Eigen::MatrixXd rhs = Q.leftCols(kn).transpose() * target;
     run.C = R.topLeftCorner(kn, kn).triangularView<Eigen::Upper>().solve(rhs).transpose();
+    if (options.symmetric) run.C = (0.5 * (run.C + run.C.transpose())).eval();
     if (options.orthogonal) run.C = ProjectToOrthogonal(run.C);
     ++run.steps;
     k = kn;
@@ -88,6 +89,7 @@ Eigen::MatrixXd SampledZoomOut(const Eigen::MatrixXd& C0, const Eigenbasis& basi
     phi.row(static_cast<Eigen::Index>(i)) = basis.eigenvectors.row(idx[i]).leftCols(k_end);
   ZoomOutLoopOptions lo;
   lo.step = std::max(1, options.step);
+  lo.symmetric = options.symmetric;
   lo.search.method = NearestNeighborMethod::kBruteForce;
   lo.search.num_threads = std::max(1, options.num_threads);  // queries are independent
   return ZoomOutOnSample(C0, phi, Eigen::VectorXd(), k_end, lo).C;

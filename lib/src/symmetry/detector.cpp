@@ -45,6 +45,7 @@ std::vector<int> MapSources(const Eigen::MatrixXd& C, const Eigen::MatrixXd& phi
 SampledZoomOutOptions ZoomOutOptionsOf(const DetectOptions& o) {
   SampledZoomOutOptions zo;
   zo.step = o.zoomout_step;
+  zo.symmetric = o.zoomout_symmetric;
   zo.num_samples = o.zoomout_samples;
   zo.num_threads = o.num_threads;
   return zo;

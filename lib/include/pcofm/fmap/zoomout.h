@@ -41,6 +41,9 @@ struct ZoomOutLoopOptions {
   int step = 1;                 // basis functions added per iteration
   int iterations_at_start = 0;  // ICP steps at size k0 before the map grows
   bool orthogonal = false;      // project each C onto the orthogonal group
+  // Replace each C by its symmetric part (C + C^T) / 2: the functional map of an
+  // area-preserving involution is symmetric (C_ij = <phi_i, phi_j o T> = C_ji).
+  bool symmetric = false;
   PointwiseMapOptions search;
 };
 
@@ -61,6 +64,7 @@ ZoomOutRun ZoomOutOnSample(const Eigen::MatrixXd& C0, const Eigen::MatrixXd& phi
 struct SampledZoomOutOptions {
   int num_samples = 3000;  // vertices used (all if fewer); chosen by SampleVertices
   int step = 5;
+  bool symmetric = false;  // ZoomOutLoopOptions::symmetric: the map is an involution
   unsigned seed = 1;
   int num_threads = 2;  // nearest-neighbour queries; the result does not depend on it
 };

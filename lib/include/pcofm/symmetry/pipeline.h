@@ -128,6 +128,7 @@ struct DetectOptions {
   // and the verification sees it.
   bool zoomout_competes = true;
   int zoomout_step = 5;
+  bool zoomout_symmetric = false;       // each ZoomOut step's C replaced by (C + C^T) / 2
   int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;        // ConvertMap searches parts in their partner part
   SeparatePartsOptions separate_parts;  // the dropped pieces (separate_parts.enabled)
@@ -227,6 +228,8 @@ void DeclareFields(Fields& f, DetectOptions& o) {
         Bounds::AtLeast(1));
   f.Int("zoomout_step", &o.zoomout_step, "basis functions added per ZoomOut step",
         Bounds::AtLeast(1));
+  f.Bool("zoomout_symmetric", &o.zoomout_symmetric,
+         "each ZoomOut step's C replaced by its symmetric part (C + C^T) / 2");
   f.Int("zoomout_samples", &o.zoomout_samples, "vertices ZoomOut works on", Bounds::AtLeast(1));
   f.Bool("restrict_to_parts", &o.restrict_to_parts,
          "ConvertMap searches parts in their partner part");
