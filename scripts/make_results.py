@@ -63,6 +63,7 @@ ABLATION = {
     "pairs.pair_wks_threshold=0": "per-pair WKS check of P1",
     "pairs.union_distortion_factor=0": "partial symmetries joining P1",
     "zoomout_competes=false": "the unrefined C2's map competing with a doubtful ZoomOut map",
+    "zoomout_symmetric=false": "symmetric ZoomOut steps, (C + C^T) / 2, for the detector's own hypothesis",
     "retry_unreliable=false": "retry of a doubtful map with a relaxed D_iso bound",
     "pairs.selection=union": "largest involution (back to the paper's union of ambiguous maps)",
     "orientation_weight=0": "orientation-reversing terms in Eq. 6",

@@ -229,8 +229,10 @@ TEST(DetectSymmetry, BentInsectFindsTheMirror) {
 
 // The unrefined C2 against ZoomOut's refinement (DetectOptions::zoomout_competes): the
 // map returned is the more confident of the two (ZoomOut's on a tie), with its C2, and
-// refined says which. On the bent insect ZoomOut's restart from the leading block keeps
-// the identity on the abdomen, which lies on the mirror (docs/pipeline.md).
+// refined says which. On the bent insect plain ZoomOut's restart from the leading block
+// keeps the identity on the abdomen, which lies on the mirror (docs/pipeline.md). With
+// the symmetric steps (zoomout_symmetric, the default) C2 is symmetric and the map is
+// confident.
 TEST(DetectSymmetry, UnrefinedMapCompetesWithZoomOut) {
   const Fixture& f = ManyLimbed("insect");
   DetectOptions base = SmallOptions();
@@ -238,6 +240,11 @@ TEST(DetectSymmetry, UnrefinedMapCompetesWithZoomOut) {
   base.compete_below = 0;  // one candidate: the comparison alone, for a map below
   base.min_confidence = DetectOptions().compete_below;  // the usual bar, 0.95
   base.retry_unreliable = false;
+  DetectOptions symmetric = base;
+  symmetric.zoomout_competes = false;
+  ASSERT_TRUE(symmetric.zoomout_symmetric);
+  const SymmetryResult s = DetectSymmetry(f.prepared, symmetric);
+  base.zoomout_symmetric = false;  // plain steps: the doubtful ZoomOut map of the insect
   DetectOptions zoomout = base, unrefined = base;
   zoomout.zoomout_competes = false;
   unrefined.refine_zoomout = false;
@@ -254,6 +261,15 @@ TEST(DetectSymmetry, UnrefinedMapCompetesWithZoomOut) {
   EXPECT_EQ(r.C2.rows(), keep_zoomout ? z.C2.rows() : u.C2.rows());
   EXPECT_FALSE(keep_zoomout);
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), FractionCorrect(f, z.vertex_map, 0.03));
+
+  ASSERT_TRUE(s.refined);
+  EXPECT_EQ((s.C2 - s.C2.transpose()).norm(), 0.0);
+  EXPECT_GT((z.C2 - z.C2.transpose()).norm(), 1e-3);
+  EXPECT_GE(s.confidence, base.min_confidence);
+  // Most of the map is right, but on this coarse fixture (60 eigenfunctions) less of it
+  // than plain ZoomOut's at 0.08 D: 0.83 against 0.91 (docs/pipeline.md,
+  // "Symmetric ZoomOut"). The benchmark-size insect scores 1.000 in five poses.
+  EXPECT_GT(FractionCorrect(f, s.vertex_map, 0.08), 0.75);
 }
 
 // The retry of a doubtful map (DetectOptions::retry_unreliable): a confident map is
@@ -274,6 +290,9 @@ TEST(DetectSymmetry, RetryOnlyWhenDoubtfulAndKeepsTheMoreConfidentMap) {
   const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
   DetectOptions base = SmallOptions();
   base.compete_below = 0;  // the retry alone (the candidates: the next test)
+  // Plain ZoomOut steps: the symmetric ones make the strongly bent animal's map below
+  // confident even with one pair, and the retry would not run.
+  base.zoomout_symmetric = false;
   DetectOptions off = base;
   off.retry_unreliable = false;
   const SymmetryResult once = DetectSymmetry(blob, off);

@@ -403,6 +403,7 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
   DetectOptions wide = o;
   wide.num_hypotheses = kCandidates;
   wide.progress = nullptr;
+  wide.zoomout_symmetric = o.candidates_zoomout_symmetric;  // plain steps by default
   const SymmetryDetector d = d0.WithOptions(wide);
   std::vector<SymmetryResult> found;
   std::vector<std::string> sources;

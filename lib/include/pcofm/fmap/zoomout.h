@@ -7,7 +7,8 @@
 //   C^T = argmin_X || W^1/2 (Phi_S,k' X - Phi_T(S),k') ||,   k' = min(k + step, k_end)
 //
 // (Phi_S,k: the first k columns of the basis at the sample rows, W: their weights, or
-// the identity when none are given), optionally followed by the projection of C onto
+// the identity when none are given), optionally followed by C <- (C + C^T) / 2 (the
+// map of an area-preserving involution is symmetric) and by the projection of C onto
 // the orthogonal group. The least squares use one thin QR of W^1/2 Phi_S,k_end: the QR
 // of its first k' columns is its leading block, so each step costs |S| k'^2.
 //

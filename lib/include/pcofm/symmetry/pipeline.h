@@ -18,7 +18,7 @@
 //   1.5 SelectElectors -> P_V                                         (electors.h)
 //   2.1 ElectorsVoting -> P2                                          (electors.h)
 //   2.2 fixed disks around P2 (detector.h); 2.3 OptimizeMap -> C2
-//   refine        optional ZoomOut of C2                              (zoomout.h)
+//   refine        optional ZoomOut of C2, symmetric steps             (zoomout.h)
 //   3.1 ConvertMap: C2 -> T, parts searched in their partner part     (convert_map.h)
 //   verify        involution rate, distortion, orientation of T -> confidence (map_verification.h)
 //   separate parts  the pieces CleanMesh dropped (eyes, teeth, isolated
@@ -128,7 +128,16 @@ struct DetectOptions {
   // and the verification sees it.
   bool zoomout_competes = true;
   int zoomout_step = 5;
-  bool zoomout_symmetric = false;       // each ZoomOut step's C replaced by (C + C^T) / 2
+  // Symmetric ZoomOut steps: each step's C is replaced by its symmetric part
+  // (C + C^T) / 2, since the functional map of an area-preserving involution is
+  // symmetric (C_ij = <phi_i, phi_j o T> = C_ji). For the detector's own hypothesis (the
+  // first run and the retry). The competing candidates (compete_below, max_symmetries)
+  // take plain steps unless candidates_zoomout_symmetric: a symmetric fit makes any
+  // hypothesis' map more self-consistent, so its involution rate no longer tells a wrong
+  // hypothesis from a right one as well, and a wrong candidate could outscore the right
+  // map (docs/pipeline.md, "Symmetric ZoomOut").
+  bool zoomout_symmetric = true;
+  bool candidates_zoomout_symmetric = false;
   int zoomout_samples = 2000;           // vertices the ZoomOut refinement works on
   bool restrict_to_parts = true;        // ConvertMap searches parts in their partner part
   SeparatePartsOptions separate_parts;  // the dropped pieces (separate_parts.enabled)
@@ -229,7 +238,9 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Int("zoomout_step", &o.zoomout_step, "basis functions added per ZoomOut step",
         Bounds::AtLeast(1));
   f.Bool("zoomout_symmetric", &o.zoomout_symmetric,
-         "each ZoomOut step's C replaced by its symmetric part (C + C^T) / 2");
+         "ZoomOut steps keep the symmetric part (C + C^T) / 2 of each C (own hypothesis)");
+  f.Bool("candidates_zoomout_symmetric", &o.candidates_zoomout_symmetric,
+         "the competing candidates' ZoomOut steps are symmetric too");
   f.Int("zoomout_samples", &o.zoomout_samples, "vertices ZoomOut works on", Bounds::AtLeast(1));
   f.Bool("restrict_to_parts", &o.restrict_to_parts,
          "ConvertMap searches parts in their partner part");
