@@ -9,3 +9,8 @@ foreach(src ${PCOFM_BENCHES})
   target_link_libraries(${name} PRIVATE pcofm pcofm_tools benchmark::benchmark pcofm_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)  # shift_invert_bench
 endforeach()
+
+# Not a Google Benchmark: writes TOSCA or SCAPE at another resolution and
+# triangulation, ground truth carried over, for `pcofm bench --manifest`.
+add_executable(remesh_dataset remesh_dataset.cpp)
+target_link_libraries(remesh_dataset PRIVATE pcofm pcofm_tools pcofm_warnings)
