@@ -317,6 +317,37 @@ TEST(ScorePointMap, IdentityHasZeroDistortionAndAWrongMapDoesNot) {
   EXPECT_GT(bad.hks_difference, 0.1);
 }
 
+// The P1 pair test: similar by WKS (below 0.15), or mutual best matches below
+// pair_wks_max, or mutual best matches above it whose HKS still agree.
+TEST(SimilarPair, WksThresholdMutualBestAndTheHksRoute) {
+  // Points 0 and 1 are each other's best WKS match at 0.6; 2 and 3 at 0.3; 0 and 2 at
+  // 0.1. Everything else 0.9.
+  Eigen::MatrixXd w = Eigen::MatrixXd::Constant(5, 5, 0.9);
+  w.diagonal().setZero();
+  auto set = [](Eigen::MatrixXd& m, int i, int j, double v) { m(i, j) = m(j, i) = v; };
+  set(w, 0, 1, 0.6);
+  set(w, 2, 3, 0.3);
+  set(w, 3, 4, 0.35);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Constant(5, 5, 0.5);
+  h.diagonal().setZero();
+  set(h, 0, 1, 0.05);
+  const EstablishPairsOptions o;             // 0.15, 0.5, HKS 0.13
+  EXPECT_TRUE(SimilarPair(w, 2, 3, o, h));   // mutual best below pair_wks_max
+  EXPECT_FALSE(SimilarPair(w, 3, 4, o, h));  // 3's best match is 2
+  EXPECT_TRUE(SimilarPair(w, 0, 1, o, h));   // above 0.5, but the HKS agree
+  EXPECT_FALSE(SimilarPair(w, 0, 1, o));     // no HKS given: the old rule
+  set(h, 0, 1, 0.2);
+  EXPECT_FALSE(SimilarPair(w, 0, 1, o, h));  // the HKS disagree too
+  set(h, 0, 1, 0.05);
+  EstablishPairsOptions off = o;
+  off.pair_hks_max = 0;
+  EXPECT_FALSE(SimilarPair(w, 0, 1, off, h));
+  set(w, 1, 4, 0.55);  // 1's best match is no longer 0: not mutual
+  EXPECT_FALSE(SimilarPair(w, 0, 1, o, h));
+  set(w, 0, 2, 0.1);
+  EXPECT_TRUE(SimilarPair(w, 0, 2, o, h));  // similar: no other test
+}
+
 TEST(DescriptorDifference, RelativeAndSymmetric) {
   const Eigen::Vector3d a(1, 2, 3), b(1, 2, 4);
   EXPECT_DOUBLE_EQ(DescriptorDifference(a, b), DescriptorDifference(b, a));

@@ -64,6 +64,18 @@ const Fixture& StronglyBentAnimal() {
   return *f;
 }
 
+// A 1,500-vertex blob without symmetry, prepared once: every answer on it is doubtful,
+// so the retry and the competing candidates run.
+const PreparedShape& AsymmetricBlob() {
+  static const PreparedShape* blob = [] {
+    BlobOptions bo;
+    bo.target_vertices = 1500;
+    bo.seed = 2;
+    return new PreparedShape(PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions()));
+  }();
+  return *blob;
+}
+
 const Fixture& Humanoid() {
   static const Fixture* f = [] {
     auto* x = new Fixture;
@@ -284,10 +296,7 @@ TEST(DetectSymmetry, RetryOnlyWhenDoubtfulAndKeepsTheMoreConfidentMap) {
 
   // A blob without symmetry: the map is flagged, and the relaxed bound finds the same
   // pairs, so nothing runs again.
-  BlobOptions bo;
-  bo.target_vertices = 1500;
-  bo.seed = 2;
-  const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
+  const PreparedShape& blob = AsymmetricBlob();  // the one answer is doubtful
   DetectOptions base = SmallOptions();
   base.compete_below = 0;  // the retry alone (the candidates: the next test)
   // Plain ZoomOut steps: the symmetric ones make the strongly bent animal's map below
@@ -339,10 +348,7 @@ TEST(DetectSymmetry, RetryOnlyWhenDoubtfulAndKeepsTheMoreConfidentMap) {
 // the answer is never less confident than without them. A map at the bar is untouched
 // (the same as a confident map above it).
 TEST(DetectSymmetry, CandidatesCompeteBelowTheBarAndTheMostConfidentWins) {
-  BlobOptions bo;  // no exact symmetry: the one answer is doubtful
-  bo.target_vertices = 1500;
-  bo.seed = 2;
-  const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
+  const PreparedShape& blob = AsymmetricBlob();  // the one answer is doubtful
   DetectOptions alone = SmallOptions();
   alone.compete_below = 0;
   const SymmetryResult r0 = DetectSymmetry(blob, alone);
@@ -367,13 +373,27 @@ TEST(DetectSymmetry, CandidatesCompeteBelowTheBarAndTheMostConfidentWins) {
   EXPECT_EQ(same.vertex_map, r0.vertex_map);
 }
 
+// candidate_starts: that many sign-pattern starts join the competing candidates, in the
+// order of their score, so one more start runs the same candidates and then one more
+// (with several symmetries wanted every candidate runs to the end), and the best map
+// is at least as confident.
+TEST(DetectSymmetry, CandidateStartsAddSignPatternCandidates) {
+  const PreparedShape& blob = AsymmetricBlob();  // the one answer is doubtful
+  DetectOptions few = SmallOptions();
+  few.max_symmetries = 2;
+  few.candidate_starts = 1;
+  DetectOptions more = few;
+  more.candidate_starts = 2;
+  const SymmetryResult r1 = DetectSymmetry(blob, few);
+  const SymmetryResult r2 = DetectSymmetry(blob, more);
+  EXPECT_EQ(r2.candidates_tried, r1.candidates_tried + 1);
+  EXPECT_GE(r2.confidence, r1.confidence);
+}
+
 // prune_candidates (on by default): candidates whose sampled confidence bound cannot
 // beat the best map so far skip their full vertex map; the answer is the same.
 TEST(DetectSymmetry, PrunedCandidatesGiveTheSameAnswer) {
-  BlobOptions bo;  // no exact symmetry: the candidates run
-  bo.target_vertices = 1500;
-  bo.seed = 2;
-  const PreparedShape blob = PrepareShape(MakeRandomBlob(bo).mesh, SmallOptions());
+  const PreparedShape& blob = AsymmetricBlob();  // the one answer is doubtful
   DetectOptions all = SmallOptions();
   all.prune_candidates = false;
   const SymmetryResult full = DetectSymmetry(blob, all);

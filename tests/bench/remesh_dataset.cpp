@@ -9,8 +9,9 @@
 //
 // Each mesh is cleaned as the pipeline cleans it (CleanMesh), then
 //   - isotropic: CGAL isotropic remeshing (3 iterations) at the edge length of an
-//     equilateral mesh with N vertices of the same area: a regular triangulation;
-//   - collapse: Lindstrom-Turk edge collapse down to 2N faces: an irregular,
+//     equilateral mesh with N vertices of the same area: a regular triangulation
+//     (CGAL lands 10-20% above N: 6,000 gives 6,900-7,300 on TOSCA);
+//   - collapse: Lindstrom-Turk edge collapse down to 3N edges (about N vertices): an irregular,
 //     curvature-adaptive one.
 // A ground-truth pair (u, u') becomes (n(u), n(u')), n(x) the new vertex nearest the old
 // vertex x in space. That moves a point by about half an edge, small against the
@@ -194,7 +195,7 @@ pcofm::Mesh Remesh(const pcofm::Mesh& clean, const Args& a, const std::string& n
     const double length = std::sqrt(4.0 * Area(clean) / (std::sqrt(3.0) * 2.0 * a.vertices));
     PMP::isotropic_remeshing(faces(sm), length, sm, CGAL::parameters::number_of_iterations(3));
   } else {
-    const SMS::Count_stop_predicate<SurfaceMesh> stop(static_cast<std::size_t>(2 * a.vertices));
+    const SMS::Count_stop_predicate<SurfaceMesh> stop(static_cast<std::size_t>(3 * a.vertices));
     SMS::edge_collapse(sm, stop,
                        CGAL::parameters::get_cost(SMS::LindstromTurk_cost<SurfaceMesh>())
                            .get_placement(SMS::LindstromTurk_placement<SurfaceMesh>()));

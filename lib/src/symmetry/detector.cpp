@@ -201,7 +201,8 @@ SymmetricPairs SymmetryDetector::EstablishPairs() const {
 SymmetricPairs SymmetryDetector::PairsOf(const SymmetricPairs& P1,
                                          const std::vector<int>& involution) const {
   return PairsOfInvolution(shared_->set.points, involution, shared_->G,
-                           P1.thresholds.max_distortion, P1.wks_difference, options_.pairs);
+                           P1.thresholds.max_distortion, P1.wks_difference, options_.pairs,
+                           P1.hks_difference);
 }
 
 std::vector<std::vector<int>> SymmetryDetector::CandidateInvolutions(

@@ -324,11 +324,14 @@ std::vector<int> RandomMap(int n, bool involutions_only, std::mt19937& rng) {
 
 }  // namespace
 
-bool SimilarPair(const Eigen::MatrixXd& d, int i, int j, const EstablishPairsOptions& options) {
+bool SimilarPair(const Eigen::MatrixXd& d, int i, int j, const EstablishPairsOptions& options,
+                 const Eigen::MatrixXd& hks) {
   if (options.pair_wks_threshold <= 0) return true;
   if (d(i, j) < options.pair_wks_threshold) return true;
-  if (d(i, j) >= options.pair_wks_max) return false;
-  for (Eigen::Index x = 0; x < d.rows(); ++x) {
+  if (d(i, j) >= options.pair_wks_max &&
+      !(options.pair_hks_max > 0 && hks.size() != 0 && hks(i, j) < options.pair_hks_max))
+    return false;
+  for (Eigen::Index x = 0; x < d.rows(); ++x) {  // mutual best matches
     if (x != i && x != j && d(i, x) < d(i, j)) return false;
     if (x != i && x != j && d(j, x) < d(i, j)) return false;
   }
@@ -591,7 +594,7 @@ void SelectLargestInvolution(const std::vector<int>& points, const Tables& tab,
       const int j = s.image[i];
       if (j > i) {
         ++pairs;
-        if (!SimilarPair(tab.wks, i, j, options)) ok = false;
+        if (!SimilarPair(tab.wks, i, j, options, tab.hks)) ok = false;
       }
     }
     if (ok && pairs > best_pairs) {
@@ -619,7 +622,7 @@ void SelectLargestInvolution(const std::vector<int>& points, const Tables& tab,
     for (int i = 0; i < n; ++i) {
       const int j = s.image[i];
       if (j <= i || s.image[j] != i || (*claimed)[i] || (*claimed)[j]) continue;
-      if (!SimilarPair(tab.wks, i, j, options)) continue;
+      if (!SimilarPair(tab.wks, i, j, options, tab.hks)) continue;
       std::vector<int> trial = out->involution;
       trial[i] = j;
       trial[j] = i;
@@ -640,7 +643,7 @@ void UnionOfAmbiguous(const std::vector<int>& points, const Tables& tab,
     for (int i = 0; i < tab.n; ++i) {
       const int j = m.image[i];
       if (j == i || (*claimed)[i] || (*claimed)[j] || m.image[j] != i) continue;
-      if (SimilarPair(tab.wks, i, j, options)) Claim(points, i, j, claimed, out);
+      if (SimilarPair(tab.wks, i, j, options, tab.hks)) Claim(points, i, j, claimed, out);
     }
   }
 }
@@ -729,13 +732,14 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
 SymmetricPairs PairsOfInvolution(const std::vector<int>& points, std::vector<int> inv,
                                  const Eigen::MatrixXd& geodesic, double tolerance,
                                  const Eigen::MatrixXd& wks_difference,
-                                 const EstablishPairsOptions& options) {
+                                 const EstablishPairsOptions& options,
+                                 const Eigen::MatrixXd& hks_difference) {
   SymmetricPairs out;
   const int n = static_cast<int>(points.size());
   for (int i = 0; i < n; ++i) {
     const int j = inv[i];
     if (j <= i) continue;
-    if (!SimilarPair(wks_difference, i, j, options)) {
+    if (!SimilarPair(wks_difference, i, j, options, hks_difference)) {
       inv[i] = inv[j] = -1;  // dissimilar: neither paired nor stationary
       continue;
     }

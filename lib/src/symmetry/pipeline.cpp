@@ -381,7 +381,7 @@ FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
 
 // max_symmetries > 1, or a map less confident than compete_below: with
 // m = max(max_symmetries, 2), the candidate involutions of the invariant set (up to
-// kCandidates, the best m + 1 of them by ScoreHypothesis) and the min(kStarts, m) best
+// kCandidates, the best m + 1 of them by ScoreHypothesis) and the candidate_starts best
 // sign-pattern starts run the rest of Algorithm 1 (a candidate that is the chosen
 // map's own hypothesis or start is not run twice); the maps are ranked by confidence.
 // A candidate competes if it reverses orientation (a reflection, not a rotation), is
@@ -391,7 +391,7 @@ FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
 // above). With max_symmetries = 1 (compete_below), the candidates run in that order until one
 // competes at confidence >= compete_below.
 SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult chosen) {
-  constexpr int kCandidates = 8, kStarts = 4;
+  constexpr int kCandidates = 8;
   const auto t = Clock::now();
   const DetectOptions& o = d0.options();
   const int m = std::max(o.max_symmetries, 2);
@@ -469,7 +469,7 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
     run({hypotheses[i]}, nullptr, prune_below(), "pairs:" + std::to_string(i));
   }
   if (o.use_fallback && !done()) {
-    const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(std::min(kStarts, m), nullptr);
+    const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(o.candidate_starts, nullptr);
     for (size_t i = skip_start_0 ? 1 : 0; i < starts.size() && !done(); ++i) {
       run({}, &starts[i], prune_below(), "fallback:" + std::to_string(i));
     }

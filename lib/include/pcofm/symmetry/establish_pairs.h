@@ -111,6 +111,14 @@ struct EstablishPairsOptions {
   // map's other points agree. pair_wks_threshold <= 0 disables the check.
   double pair_wks_threshold = 0.15;
   double pair_wks_max = 0.5;
+  // A mutual best WKS match at or above pair_wks_max still enters when its HKS
+  // difference delta(HKS(a), HKS(b)) is below pair_hks_max (<= 0: never). Two sides
+  // triangulated differently disagree at the WKS's fine energies (a remeshed human's
+  // hands: 0.50-0.70), while the HKS, dominated by the coarse scales, still agrees. On
+  // TOSCA at four triangulations (docs/benchmark.md, "Another triangulation") the
+  // mutual best pairs above 0.5 that are true mirror pairs have HKS differences up to
+  // 0.12, and the false ones (a dog's snout and ear) from 0.15.
+  double pair_hks_max = 0.13;
 };
 
 template <class Fields>  // pcofm/option_fields.h
@@ -139,6 +147,10 @@ void DeclareFields(Fields& f, EstablishPairsOptions& o) {
   f.Double("pair_wks_max", &o.pair_wks_max,
            "P1 pairs between the threshold and this must be mutual best WKS matches",
            Bounds::AtLeast(0));
+  f.Double("pair_hks_max", &o.pair_hks_max,
+           "mutual best P1 pairs above pair_wks_max enter below this HKS difference (<= 0: "
+           "never)",
+           Bounds::Any());
   f.Double("pair_wks_threshold", &o.pair_wks_threshold,
            "max WKS difference of a P1 pair (<= 0: off)", Bounds::Any());
 }
@@ -199,11 +211,15 @@ PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd
 SymmetricPairs PairsOfInvolution(const std::vector<int>& points, std::vector<int> inv,
                                  const Eigen::MatrixXd& geodesic, double tolerance,
                                  const Eigen::MatrixXd& wks_difference,
-                                 const EstablishPairsOptions& options = {});
+                                 const EstablishPairsOptions& options = {},
+                                 const Eigen::MatrixXd& hks_difference = Eigen::MatrixXd());
 
-// The pair test above, on the n x n WKS differences of the invariant set.
+// The pair test above, on the n x n WKS and HKS differences of the invariant set
+// (SymmetricPairs::wks_difference, ::hks_difference). Without the HKS differences
+// (an empty matrix) a pair at or above pair_wks_max never enters.
 bool SimilarPair(const Eigen::MatrixXd& wks_difference, int i, int j,
-                 const EstablishPairsOptions& options);
+                 const EstablishPairsOptions& options,
+                 const Eigen::MatrixXd& hks_difference = Eigen::MatrixXd());
 
 // delta(a, b) = ||a - b|| / max(||a||, ||b||), 0 if both are zero.
 double DescriptorDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b);

@@ -156,9 +156,15 @@ struct DetectOptions {
   // Several symmetries: up to this many distinct intrinsic reflections, most confident
   // first (SymmetryResult::symmetries); 1 = the one answer above. The candidates: the
   // invariant set's involutions (eight at most, scored on the leading block like
-  // num_hypotheses; the best max_symmetries + 1 continue) and up to four sign-pattern
+  // num_hypotheses; the best max_symmetries + 1 continue) and candidate_starts sign-pattern
   // starts; each continuing one runs steps 1.3-3.1 and the verification.
   int max_symmetries = 1;
+  // Sign-pattern starts among the candidates (the best by the fallback's score on the
+  // AGD sources), whether one answer is wanted or several. Under a new triangulation
+  // the P1 of a doubtful map can lose a limb pair, and the start that finds the whole
+  // reflection need not be among the two best-scored (docs/pipeline.md, "Another
+  // triangulation").
+  int candidate_starts = 4;
   // Candidates compete (beyond the paper): a map whose confidence is below this runs
   // the candidates of max_symmetries = 2 as well, in their order, until one reaches
   // this confidence, and the most confident map is returned (SymmetryResult::winner;
@@ -256,6 +262,8 @@ void DeclareFields(Fields& f, DetectOptions& o) {
            Bounds::Between(0, 1));
   f.Bool("prune_candidates", &o.prune_candidates,
          "skip the full map of a candidate whose sampled confidence bound cannot win");
+  f.Int("candidate_starts", &o.candidate_starts,
+        "sign-pattern starts among the competing candidates", Bounds::Between(0, 16));
   f.Int("max_symmetries", &o.max_symmetries,
         "distinct reflections returned, most confident first (1: one answer)",
         Bounds::Between(1, 16));
