@@ -348,6 +348,33 @@ TEST(SimilarPair, WksThresholdMutualBestAndTheHksRoute) {
   EXPECT_TRUE(SimilarPair(w, 0, 2, o, h));  // similar: no other test
 }
 
+// free_look_alikes: two fixed points on the mirror's side of every pair that look
+// alike are not stationary (they may be a mirror pair P1 left out); a fixed point with
+// no look-alike is.
+TEST(PairsOfInvolution, LookAlikeFixedPointsAreNotStationary) {
+  // head (0, 1), hands (-1, 0) and (1, 0), two points below at (0, -1) and (0, -2):
+  // every fixed point is equidistant from the two hands.
+  const Eigen::MatrixXd P = (Eigen::MatrixXd(5, 2) << 0, 1, -1, 0, 1, 0, 0, -1, 0, -2).finished();
+  Eigen::MatrixXd G(5, 5);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) G(i, j) = (P.row(i) - P.row(j)).norm();
+  Eigen::MatrixXd w = Eigen::MatrixXd::Constant(5, 5, 0.8);
+  w.diagonal().setZero();
+  w(1, 2) = w(2, 1) = 0.05;  // the hands
+  w(3, 4) = w(4, 3) = 0.05;  // the two points below look alike
+  const std::vector<int> ids = {10, 11, 12, 13, 14};
+  const std::vector<int> inv = {0, 2, 1, 3, 4};
+  EstablishPairsOptions o;
+  const SymmetricPairs freed = PairsOfInvolution(ids, inv, G, 0.01, w, o);
+  ASSERT_EQ(freed.pairs.size(), 1u);
+  EXPECT_EQ(freed.stationary, (std::vector<int>{10}));
+  o.free_look_alikes = false;
+  EXPECT_EQ(PairsOfInvolution(ids, inv, G, 0.01, w, o).stationary, (std::vector<int>{10, 13, 14}));
+  o.free_look_alikes = true;
+  w(3, 4) = w(4, 3) = 0.6;  // no longer alike (and no HKS given)
+  EXPECT_EQ(PairsOfInvolution(ids, inv, G, 0.01, w, o).stationary, (std::vector<int>{10, 13, 14}));
+}
+
 TEST(DescriptorDifference, RelativeAndSymmetric) {
   const Eigen::Vector3d a(1, 2, 3), b(1, 2, 4);
   EXPECT_DOUBLE_EQ(DescriptorDifference(a, b), DescriptorDifference(b, a));

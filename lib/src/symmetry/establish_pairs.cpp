@@ -648,20 +648,42 @@ void UnionOfAmbiguous(const std::vector<int>& points, const Tables& tab,
   }
 }
 
-// A point with no partner is stationary if it is equidistant from the two points of
-// every pair (an isometry fixing it must preserve those distances).
-void AddStationaryPoints(const std::vector<int>& points, const Tables& tab,
-                         const std::vector<bool>& claimed, SymmetricPairs* out) {
-  const Eigen::MatrixXd& g = *tab.g;
-  const std::vector<int>& inv = out->involution;
-  const double tolerance = std::max(out->thresholds.max_distortion, out->selected.max_distortion);
-  for (int i = 0; i < tab.n; ++i) {
-    if (claimed[i]) continue;
+// The stationary points of an involution inv of the invariant set (inv[i] = i: fixed;
+// -1: dropped): a fixed point is stationary if it is equidistant (within tolerance,
+// in the units of the n x n geodesic table) from the two points of every pair (an
+// isometry fixing it must preserve those distances). With free_look_alikes, two such
+// points that pass the pair test (SimilarPair) are left out: they may be each other's
+// mirror images (a pair whose swap exceeds the distortion bound), and a stationary
+// point is a constraint that maps its region onto itself.
+std::vector<int> StationaryPoints(const std::vector<int>& points, const std::vector<int>& inv,
+                                  const Eigen::MatrixXd& g, double tolerance,
+                                  const Eigen::MatrixXd& wks, const Eigen::MatrixXd& hks,
+                                  const EstablishPairsOptions& options) {
+  const int n = static_cast<int>(points.size());
+  std::vector<int> fixed;
+  for (int i = 0; i < n; ++i) {
+    if (inv[i] != i) continue;
     bool ok = true;
-    for (int a = 0; a < tab.n && ok; ++a)
+    for (int a = 0; a < n && ok; ++a)
       if (inv[a] > a && std::abs(g(i, a) - g(i, inv[a])) > tolerance) ok = false;
-    if (ok) out->stationary.push_back(points[i]);
+    if (ok) fixed.push_back(i);
   }
+  const bool check = options.free_look_alikes && options.pair_wks_threshold > 0;
+  std::vector<int> out;
+  for (int i : fixed) {
+    bool look_alike = false;
+    for (int j : fixed)
+      look_alike = look_alike || (check && j != i && SimilarPair(wks, i, j, options, hks));
+    if (!look_alike) out.push_back(points[i]);
+  }
+  return out;
+}
+
+void AddStationaryPoints(const std::vector<int>& points, const Tables& tab,
+                         const EstablishPairsOptions& options, SymmetricPairs* out) {
+  const double tolerance = std::max(out->thresholds.max_distortion, out->selected.max_distortion);
+  out->stationary =
+      StationaryPoints(points, out->involution, *tab.g, tolerance, tab.wks, tab.hks, options);
 }
 
 }  // namespace
@@ -725,7 +747,7 @@ SymmetricPairs EstablishPairs(const std::vector<int>& points, const Eigen::Matri
     SelectLargestInvolution(points, tab, bounded, options, &claimed, &out);
   else
     UnionOfAmbiguous(points, tab, options, &claimed, &out);
-  AddStationaryPoints(points, tab, claimed, &out);
+  AddStationaryPoints(points, tab, options, &out);
   return out;
 }
 
@@ -745,13 +767,8 @@ SymmetricPairs PairsOfInvolution(const std::vector<int>& points, std::vector<int
     }
     out.pairs.emplace_back(points[i], points[j]);
   }
-  for (int i = 0; i < n; ++i) {
-    if (inv[i] != i) continue;
-    bool ok = true;
-    for (int a = 0; a < n && ok; ++a)
-      if (inv[a] > a && std::abs(geodesic(i, a) - geodesic(i, inv[a])) > tolerance) ok = false;
-    if (ok) out.stationary.push_back(points[i]);
-  }
+  out.stationary =
+      StationaryPoints(points, inv, geodesic, tolerance, wks_difference, hks_difference, options);
   return out;
 }
 

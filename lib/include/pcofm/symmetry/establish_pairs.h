@@ -119,6 +119,12 @@ struct EstablishPairsOptions {
   // mutual best pairs above 0.5 that are true mirror pairs have HKS differences up to
   // 0.12, and the false ones (a dog's snout and ear) from 0.15.
   double pair_hks_max = 0.13;
+  // Two unpaired points that would both be stationary but pass the pair test above
+  // (they look alike) are neither: they may be a mirror pair whose swap exceeds the
+  // distortion bound (remeshed TOSCA cat10's front paws), and a stationary point's
+  // region is constrained onto itself. Off with the pair test (pair_wks_threshold <= 0,
+  // as in DetectOptions::Paper()).
+  bool free_look_alikes = true;
 };
 
 template <class Fields>  // pcofm/option_fields.h
@@ -147,6 +153,8 @@ void DeclareFields(Fields& f, EstablishPairsOptions& o) {
   f.Double("pair_wks_max", &o.pair_wks_max,
            "P1 pairs between the threshold and this must be mutual best WKS matches",
            Bounds::AtLeast(0));
+  f.Bool("free_look_alikes", &o.free_look_alikes,
+         "unpaired look-alike points (pair test) are not stationary");
   f.Double("pair_hks_max", &o.pair_hks_max,
            "mutual best P1 pairs above pair_wks_max enter below this HKS difference (<= 0: "
            "never)",
@@ -207,7 +215,8 @@ PointMapScore ScorePointMap(const std::vector<int>& image, const Eigen::MatrixXd
 // ::stationary (the other fields are left empty). A pair enters if SimilarPair accepts
 // it; a dissimilar pair is dropped and its points are not stationary either. A fixed
 // point is stationary if it is equidistant (within tolerance, in the units of the n x n
-// `geodesic`) from the two points of every accepted pair.
+// `geodesic`) from the two points of every accepted pair and (free_look_alikes) no other
+// such point passes the pair test with it.
 SymmetricPairs PairsOfInvolution(const std::vector<int>& points, std::vector<int> inv,
                                  const Eigen::MatrixXd& geodesic, double tolerance,
                                  const Eigen::MatrixXd& wks_difference,
