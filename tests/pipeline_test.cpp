@@ -384,9 +384,14 @@ TEST(DetectSymmetry, CandidateStartsAddSignPatternCandidates) {
   few.candidate_starts = 1;
   DetectOptions more = few;
   more.candidate_starts = 2;
+  DetectOptions none = few;
+  none.candidate_starts = 0;
+  const SymmetryResult r0 = DetectSymmetry(blob, none);
   const SymmetryResult r1 = DetectSymmetry(blob, few);
   const SymmetryResult r2 = DetectSymmetry(blob, more);
+  EXPECT_EQ(r1.candidates_tried, r0.candidates_tried + 1);
   EXPECT_EQ(r2.candidates_tried, r1.candidates_tried + 1);
+  EXPECT_GE(r1.confidence, r0.confidence);
   EXPECT_GE(r2.confidence, r1.confidence);
 }
 

@@ -366,6 +366,8 @@ Eigen::MatrixXd SymmetryDetector::FallbackStart(double* best_score) const {
 
 std::vector<Eigen::MatrixXd> SymmetryDetector::FallbackStarts(int count,
                                                               std::vector<double>* scores) const {
+  if (scores != nullptr) scores->clear();
+  if (count < 1) return {};
   const PreparedShape& ctx = *shape_;
   const int m_patterns = 8, k_end = 20;
   const std::vector<int>& S = ctx.agd.sources;
