@@ -34,7 +34,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,8 +46,10 @@
 #include <Eigen/Geometry>
 
 #include "pcofm/error.h"
+#include "pcofm/geometry/laplacian.h"
 #include "pcofm/mesh/mesh_io.h"
 #include "pcofm/mesh/mesh_validation.h"
+#include "pcofm/tools/benchmark.h"
 #include "pcofm/tools/evaluation.h"
 
 namespace {
@@ -107,44 +108,6 @@ Args Parse(int argc, char** argv) {
   return a;
 }
 
-struct Shape {
-  std::string name, cls, mesh, pairs;
-};
-
-// The shapes of a data set with their ground-truth file, in natural order.
-std::vector<Shape> ListShapes(const Args& a) {
-  std::vector<Shape> shapes;
-  const fs::path root = fs::path(a.data_dir) / a.dataset;
-  for (const auto& e : fs::directory_iterator(root)) {
-    const std::string file = e.path().filename().string();
-    const std::string suffix = ".off.xz";
-    if (file.size() <= suffix.size() || file.substr(file.size() - suffix.size()) != suffix)
-      continue;
-    Shape s;
-    s.name = file.substr(0, file.size() - suffix.size());
-    s.mesh = e.path().string();
-    if (a.dataset == "scape") {
-      s.cls = "scape";
-      s.pairs = (root / "kim.pairs").string();
-    } else {
-      size_t cut = s.name.size();
-      while (cut > 0 && std::isdigit(static_cast<unsigned char>(s.name[cut - 1]))) --cut;
-      s.cls = s.name.substr(0, cut);
-      s.pairs = (root / (a.gt == "kim" ? "kim" : "symmetry") / (s.cls + ".pairs")).string();
-    }
-    if (!fs::exists(s.pairs)) continue;  // gorilla has no U
-    if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), s.name) == a.only.end())
-      continue;
-    shapes.push_back(s);
-  }
-  std::sort(shapes.begin(), shapes.end(), [](const Shape& x, const Shape& y) {
-    return x.cls != y.cls
-               ? x.cls < y.cls
-               : (x.name.size() != y.name.size() ? x.name.size() < y.name.size() : x.name < y.name);
-  });
-  return shapes;
-}
-
 SurfaceMesh ToSurfaceMesh(const pcofm::Mesh& m, const std::string& name) {
   std::vector<Point> points;
   std::vector<std::array<std::size_t, 3>> faces;
@@ -179,20 +142,12 @@ pcofm::Mesh FromSurfaceMesh(const SurfaceMesh& sm) {
   return out;
 }
 
-double Area(const pcofm::Mesh& m) {
-  double a = 0;
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const Eigen::Vector3d p = m.V.row(m.F(f, 0)), q = m.V.row(m.F(f, 1)), r = m.V.row(m.F(f, 2));
-    a += 0.5 * (q - p).cross(r - p).norm();
-  }
-  return a;
-}
-
 pcofm::Mesh Remesh(const pcofm::Mesh& clean, const Args& a, const std::string& name) {
   SurfaceMesh sm = ToSurfaceMesh(clean, name);
   if (a.mode == "isotropic") {
     // An equilateral triangle of side L has area sqrt(3)/4 L^2; N vertices, 2N faces.
-    const double length = std::sqrt(4.0 * Area(clean) / (std::sqrt(3.0) * 2.0 * a.vertices));
+    const double length =
+        std::sqrt(4.0 * pcofm::SurfaceArea(clean.V, clean.F) / (std::sqrt(3.0) * 2.0 * a.vertices));
     PMP::isotropic_remeshing(faces(sm), length, sm, CGAL::parameters::number_of_iterations(3));
   } else {
     const SMS::Count_stop_predicate<SurfaceMesh> stop(static_cast<std::size_t>(3 * a.vertices));
@@ -213,7 +168,15 @@ int Nearest(const pcofm::Mesh& m, const Eigen::RowVector3d& p) {
 
 int main(int argc, char** argv) {
   const Args a = Parse(argc, argv);
-  const std::vector<Shape> shapes = ListShapes(a);
+  std::vector<pcofm::BenchmarkShape> shapes;
+  try {
+    for (auto& s : pcofm::ListBenchmarkShapes(a.data_dir, a.dataset, a.gt))
+      if (a.only.empty() || std::find(a.only.begin(), a.only.end(), s.name) != a.only.end())
+        shapes.push_back(std::move(s));
+  } catch (const pcofm::Error& e) {
+    std::cerr << "remesh_dataset: " << e.what() << '\n';
+    return 1;
+  }
   if (shapes.empty()) {
     std::cerr << "remesh_dataset: " << a.data_dir << ": no shapes with ground truth\n";
     return 1;
@@ -221,22 +184,21 @@ int main(int argc, char** argv) {
   fs::create_directories(a.out);
   std::ofstream manifest(fs::path(a.out) / "manifest.csv");
   manifest << "class,mesh,pairs\n";
-  for (const Shape& s : shapes) {
+  for (const auto& s : shapes) {
     try {
-      const pcofm::Mesh raw = pcofm::LoadMesh(s.mesh);
-      const pcofm::CleanedMesh clean = pcofm::CleanMesh(raw, s.mesh);
-      const pcofm::Mesh out = Remesh(clean.mesh, a, s.mesh);
-      const auto pairs = pcofm::LoadVertexPairs(s.pairs);
-      const std::string stem = s.name;
-      std::ofstream pf(fs::path(a.out) / (stem + ".pairs"));
+      const pcofm::Mesh raw = pcofm::LoadMesh(s.mesh_path);
+      const pcofm::CleanedMesh clean = pcofm::CleanMesh(raw, s.mesh_path);
+      const pcofm::Mesh out = Remesh(clean.mesh, a, s.mesh_path);
+      const auto pairs = pcofm::LoadVertexPairs(s.pairs_path);
+      std::ofstream pf(fs::path(a.out) / (s.name + ".pairs"));
       int carried = 0;
       for (const auto& [u, w] : pairs) {
         if (u < 0 || w < 0 || u >= raw.num_vertices() || w >= raw.num_vertices()) continue;
         pf << Nearest(out, raw.V.row(u)) << ' ' << Nearest(out, raw.V.row(w)) << '\n';
         ++carried;
       }
-      pcofm::SaveMesh((fs::path(a.out) / (stem + ".off")).string(), out);
-      manifest << s.cls << ',' << stem << ".off," << stem << ".pairs\n";
+      pcofm::SaveMesh((fs::path(a.out) / (s.name + ".off")).string(), out);
+      manifest << s.shape_class << ',' << s.name << ".off," << s.name << ".pairs\n";
       std::fprintf(stderr, "%-12s %6d -> %6d vertices, %d pairs\n", s.name.c_str(),
                    raw.num_vertices(), out.num_vertices(), carried);
     } catch (const pcofm::Error& e) {
