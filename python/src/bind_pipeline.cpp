@@ -206,6 +206,8 @@ void BindPipeline(py::module_& m) {
       .def_property_readonly("involution_rate",
                              [](const Result& r) { return r.result.involution_rate; })
       .def_property_readonly("distortion", [](const Result& r) { return r.result.distortion; })
+      .def_property_readonly("worst_distortion",
+                             [](const Result& r) { return r.result.worst_distortion; })
       .def_property_readonly(
           "symmetries",
           [](const Result& r) {
@@ -220,6 +222,7 @@ void BindPipeline(py::module_& m) {
               d["reliable"] = f.reliable;
               d["involution_rate"] = f.involution_rate;
               d["distortion"] = f.distortion;
+              d["worst_distortion"] = f.worst_distortion;
               d["orientation_reversal"] = f.orientation_reversal;
               out.append(d);
             }

@@ -477,7 +477,8 @@ MapVerification SymmetryDetector::Verify(const std::vector<int>& T) const {
   if (static_cast<Eigen::Index>(T.size()) != ctx.V.rows())
     throw Error("map", "has " + std::to_string(T.size()) + " entries, the shape " +
                            std::to_string(ctx.V.rows()) + " vertices");
-  return VerifyMap(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, options_.min_confidence);
+  return VerifyMap(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, options_.min_confidence,
+                   options_.verify_worst_sources);
 }
 
 SampledVerification SymmetryDetector::EstimateVerification(const Eigen::MatrixXd& C,
@@ -503,7 +504,7 @@ SampledVerification SymmetryDetector::EstimateVerification(const Eigen::MatrixXd
   for (int v : SampleVertices(ctx.F, ctx.agd, faces)) wanted[static_cast<size_t>(v)] = 1;
   const std::vector<int> T = Conversion(k, regions)->Convert(C, std::move(wanted), true);
   return VerifyMapOnSample(ctx.V, ctx.F, ctx.agd, ctx.max_geodesic_distance, T, faces,
-                           options_.min_confidence);
+                           options_.min_confidence, options_.verify_worst_sources);
 }
 
 FunctionalMapProblem BuildSymmetryProblem(const PreparedShape& ctx,

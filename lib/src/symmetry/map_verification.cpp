@@ -62,18 +62,29 @@ double OrientationReversalOn(const Eigen::MatrixXi& F, const std::vector<int>& T
 double DistortionConfidence(double distortion, double D) {
   return std::clamp(1.0 - (distortion * D / kEps - 0.5) / 1.0, 0.0, 1.0);
 }
+double WorstSourceConfidence(double worst_distortion, double D) {
+  return std::clamp(2.0 - worst_distortion * D / kEps, 0.0, 1.0);
+}
 double OrientationConfidence(double orientation_reversal) {
   return std::clamp((orientation_reversal - 0.5) / 0.4, 0.0, 1.0);
 }
 
-MapVerification Combine(double distortion, double involution_rate, double orientation_reversal,
-                        double D, double min_confidence) {
+// The distortion factors of the confidence.
+double DistortionFactors(double distortion, double worst_distortion, double D, bool worst_sources) {
+  return DistortionConfidence(distortion, D) *
+         (worst_sources ? WorstSourceConfidence(worst_distortion, D) : 1.0);
+}
+
+MapVerification Combine(double distortion, double worst_distortion, double involution_rate,
+                        double orientation_reversal, double D, double min_confidence,
+                        bool worst_sources) {
   MapVerification r;
   r.distortion = distortion;
+  r.worst_distortion = worst_distortion;
   r.involution_rate = involution_rate;
   r.orientation_reversal = orientation_reversal;
-  r.confidence = DistortionConfidence(distortion, D) * r.involution_rate *
-                 OrientationConfidence(orientation_reversal);
+  r.confidence = DistortionFactors(distortion, worst_distortion, D, worst_sources) *
+                 r.involution_rate * OrientationConfidence(orientation_reversal);
   r.reliable = r.confidence >= min_confidence;
   return r;
 }
@@ -120,6 +131,28 @@ double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, dou
   return count ? sum / count / D : 1.0;
 }
 
+double WorstSourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D) {
+  const int m = static_cast<int>(agd.sources.size());
+  if (m < 2) return 0.0;
+  std::vector<double> own(static_cast<size_t>(m), 0.0);
+  for (int s = 0; s < m; ++s) {
+    double sum = 0;
+    int count = 0;
+    for (int t = 0; t < m; ++t) {
+      if (t == s) continue;
+      const double a = agd.source_distances(image[t], s);
+      const double b = agd.source_distances(image[s], t);
+      if (!std::isfinite(a) || !std::isfinite(b)) continue;
+      sum += std::abs(a - b);
+      ++count;
+    }
+    own[static_cast<size_t>(s)] = count ? sum / count / D : 1.0;
+  }
+  const auto at = own.begin() + (9 * m) / 10;
+  std::nth_element(own.begin(), at, own.end());
+  return *at;
+}
+
 double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, double D) {
   double sum = 0;
   int count = 0;
@@ -134,9 +167,12 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
 }
 
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
-                          double D, const std::vector<int>& T, double min_confidence) {
-  return Combine(SourceDistortion(agd, SourceImages(agd, T), D), InvolutionRate(V, T, kEps),
-                 OrientationReversal(F, T), D, min_confidence);
+                          double D, const std::vector<int>& T, double min_confidence,
+                          bool worst_sources) {
+  const std::vector<int> image = SourceImages(agd, T);
+  return Combine(SourceDistortion(agd, image, D), WorstSourceDistortion(agd, image, D),
+                 InvolutionRate(V, T, kEps), OrientationReversal(F, T), D, min_confidence,
+                 worst_sources);
 }
 
 std::vector<int> SampleVertices(const Eigen::MatrixXi& F, const AgdResult& agd,
@@ -146,7 +182,8 @@ std::vector<int> SampleVertices(const Eigen::MatrixXi& F, const AgdResult& agd,
 
 SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                       const AgdResult& agd, double D, const std::vector<int>& T,
-                                      const std::vector<int>& faces, double min_confidence) {
+                                      const std::vector<int>& faces, double min_confidence,
+                                      bool worst_sources) {
   if (static_cast<Eigen::Index>(T.size()) != V.rows())
     throw Error("map", "has " + std::to_string(T.size()) + " entries, the shape " +
                            std::to_string(V.rows()) + " vertices");
@@ -159,9 +196,11 @@ SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::Mat
       throw Error("map", "unknown at sampled vertex " + std::to_string(v) + " or its image");
   long long mapped = 0;
   SampledVerification out;
-  out.estimate = Combine(SourceDistortion(agd, SourceImages(agd, T), D),
-                         InvolutionRateOn(V, T, kEps, &vertices),
-                         OrientationReversalOn(F, T, &faces, &mapped), D, min_confidence);
+  const std::vector<int> image = SourceImages(agd, T);
+  out.estimate =
+      Combine(SourceDistortion(agd, image, D), WorstSourceDistortion(agd, image, D),
+              InvolutionRateOn(V, T, kEps, &vertices), OrientationReversalOn(F, T, &faces, &mapped),
+              D, min_confidence, worst_sources);
   out.faces_mapped = static_cast<int>(mapped);
   // Binomial bounds, three standard errors up (the variance floored at 1/n).
   auto upper = [](double p, double n) {
@@ -172,8 +211,9 @@ SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::Mat
       upper(out.estimate.involution_rate, static_cast<double>(vertices.size()));
   const double orient_upper =
       mapped < 10 ? 1.0 : upper(out.estimate.orientation_reversal, static_cast<double>(mapped));
-  out.confidence_bound = DistortionConfidence(out.estimate.distortion, D) * inv_upper *
-                         OrientationConfidence(orient_upper);
+  out.confidence_bound =
+      DistortionFactors(out.estimate.distortion, out.estimate.worst_distortion, D, worst_sources) *
+      inv_upper * OrientationConfidence(orient_upper);
   return out;
 }
 

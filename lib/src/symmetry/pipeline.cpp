@@ -173,6 +173,7 @@ bool Prune(const SymmetryDetector& d, const Eigen::MatrixXd& C2, const Eigen::Ma
   result->confidence = sampled.estimate.confidence;
   result->involution_rate = sampled.estimate.involution_rate;
   result->distortion = sampled.estimate.distortion;
+  result->worst_distortion = sampled.estimate.worst_distortion;
   result->orientation_reversal = sampled.estimate.orientation_reversal;
   return true;
 }
@@ -321,6 +322,7 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   if (has_rival) clock.End("unrefined_map");
   result.involution_rate = check.involution_rate;
   result.distortion = check.distortion;
+  result.worst_distortion = check.worst_distortion;
   result.orientation_reversal = check.orientation_reversal;
   result.confidence = check.confidence;
   result.reliable = check.reliable;
@@ -373,6 +375,7 @@ FoundSymmetry Summary(const SymmetryResult& r, std::string source) {
   if (r.path == "pairs") f.pairs = r.pairs.pairs;
   f.involution_rate = r.involution_rate;
   f.distortion = r.distortion;
+  f.worst_distortion = r.worst_distortion;
   f.orientation_reversal = r.orientation_reversal;
   f.confidence = r.confidence;
   f.reliable = r.reliable;

@@ -102,6 +102,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
                       {"reliable", f.reliable},
                       {"involution_rate", f.involution_rate},
                       {"distortion", f.distortion},
+                      {"worst_distortion", f.worst_distortion},
                       {"orientation_reversal", f.orientation_reversal},
                       {"pairs_p1", pairs}});
     }
@@ -121,6 +122,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["involution_rate"] = r.involution_rate;
   j["orientation_reversal"] = r.orientation_reversal;
   j["distortion"] = r.distortion;
+  j["worst_distortion"] = r.worst_distortion;
   j["reliable"] = r.reliable;
   j["path"] = r.path;
   j["refined"] = r.refined;

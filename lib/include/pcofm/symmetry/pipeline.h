@@ -146,6 +146,10 @@ struct DetectOptions {
   // fraction of correct maps per confidence bin on TOSCA and SCAPE, to choose it by;
   // docs/pipeline.md ("A confidence you can act on") how 0.7 was chosen.
   double min_confidence = 0.7;
+  // The confidence also falls with the worst decile of the AGD sources' own distortion
+  // (MapVerification::worst_distortion, map_verification.h): a map right on most of the
+  // shape but wrong on one limb is doubtful, not confident.
+  bool verify_worst_sources = true;
   // An unreliable or doubtful map (path "pairs", selection "largest", confidence below
   // max(min_confidence, compete_below)) is computed again from step 1.2 with
   // pairs.max_mean_distortion x retry_distortion_factor, unless the relaxed bound gives
@@ -253,6 +257,8 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Group("separate_parts", &o.separate_parts);
   f.Double("min_confidence", &o.min_confidence,
            "a map below this confidence is unreliable (exit 3; retried)", Bounds::Between(0, 1));
+  f.Bool("verify_worst_sources", &o.verify_worst_sources,
+         "the confidence also falls with the worst decile of the sources' distortion");
   f.Bool("retry_unreliable", &o.retry_unreliable,
          "an unreliable or doubtful map: run again with a relaxed D_iso bound, keep the better");
   f.Double("retry_distortion_factor", &o.retry_distortion_factor,
@@ -296,7 +302,8 @@ struct FoundSymmetry {
   std::vector<int> vertex_map;             // #V (input numbering)
   Eigen::MatrixXd C;                       // k x k, its C2
   std::vector<std::pair<int, int>> pairs;  // its P1 (input numbering; empty: fallback)
-  double involution_rate = 0, distortion = 0, orientation_reversal = 0, confidence = 0;
+  double involution_rate = 0, distortion = 0, worst_distortion = 0, orientation_reversal = 0,
+         confidence = 0;
   bool reliable = false;
 };
 
@@ -327,11 +334,14 @@ struct SymmetryResult {
   // eps = sqrt(area / (20 pi)), the benchmark's threshold (0.126 at unit area).
   double involution_rate = 0;  // fraction of v with |T(T(v)) - v| < eps (Euclidean)
   double distortion = 0;       // mean |d(s, t) - d(T s, T t)| / D over AGD sources
+  // The 90th percentile over the AGD sources of their own mean distortion (/ D).
+  double worst_distortion = 0;
   // Of the faces T maps onto faces, the fraction it maps with reversed
   // orientation: ~1 for a reflection, ~0 for a rotation or the identity.
   double orientation_reversal = 0;
   // involution_rate x clamp(1.5 - distortion x D / eps, 0, 1)
-  //   x clamp((orientation_reversal - 0.5) / 0.4, 0, 1), in [0, 1];
+  //   x clamp((orientation_reversal - 0.5) / 0.4, 0, 1)
+  //   x clamp(2 - worst_distortion x D / eps, 0, 1) (verify_worst_sources), in [0, 1];
   // below DetectOptions::min_confidence (0.5): do not trust the map.
   double confidence = 0;
   bool reliable = false;
