@@ -71,7 +71,8 @@ outputs (each written atomically; none is written if the run fails):
                      "solves" (per Eq. 6 solve: converged, termination,
                      gradient_norm, iterations, seconds); with --max-symmetries,
                      "symmetries": per map its rank, source, confidence, reliable,
-                     involution_rate, distortion, orientation_reversal, pairs_p1
+                     involution_rate, distortion, worst_distortion,
+                     orientation_reversal, pairs_p1
   --save-problems DIR  every Eq. 6 instance the run solved, as DIR/c1, DIR/c2
                      (problem_io.h; re-solve with pcofm compare-solvers DIR/c1)
 batch (several meshes, a directory of meshes, or --list; needs --out-dir):
