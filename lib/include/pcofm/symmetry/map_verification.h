@@ -26,8 +26,9 @@
 // eps), while a map that swaps a limb wrongly is off by a limb's length, many eps.
 // The worst decile of a correct map's sources stays below 1 eps (SCAPE remeshed to
 // 7k vertices: at most 0.91 eps on the 60 maps above 90% of the benchmark points);
-// maps right on most of the body but wrong on a limb reach 1.2-1.3 eps while their
-// mean stays near 0.7 eps (docs/pipeline.md, "Where it fails").
+// the two maps there that were right on most of the body but wrong on a part (the
+// knees, the head) reach 1.17-1.24 eps while their mean is 0.67-0.74 eps
+// (docs/pipeline.md, section 3, "The worst sources").
 #pragma once
 
 #include <vector>
