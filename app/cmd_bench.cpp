@@ -298,6 +298,11 @@ json RunShape(const BenchmarkShape& shape, const std::vector<Method>& methods,
       for (const auto& s : res.timings) st[s.name] = s.seconds;
       r["stages"] = st;
       r["confidence"] = res.confidence;
+      // Its factors (map_verification.h), to calibrate the confidence on a data set.
+      r["verification"] = {{"involution_rate", res.involution_rate},
+                           {"distortion", res.distortion},
+                           {"worst_distortion", res.worst_distortion},
+                           {"orientation_reversal", res.orientation_reversal}};
       r["reliable"] = res.reliable;
       r["path"] = res.path;
       r["basis"] = {{"method", res.basis_method},

@@ -105,6 +105,14 @@ TEST(CliBench, ManifestBenchmarksAnyDataSetWithPairs) {
     const json r = ShapeResult(dir.File("R"), name);
     EXPECT_EQ(r["class"], std::string(name).substr(0, std::string(name).size() - 2));
     EXPECT_GE(r["methods"]["ours"]["rate"].get<double>(), 0.9) << name;
+    // The confidence's factors: a correct mirror map is an involution that reverses
+    // orientation, with a small distortion.
+    const json& v = r["methods"]["ours"]["verification"];
+    EXPECT_GT(v["involution_rate"].get<double>(), 0.9) << name;
+    EXPECT_GT(v["orientation_reversal"].get<double>(), 0.9) << name;
+    EXPECT_LT(v["distortion"].get<double>(), 0.05) << name;
+    EXPECT_GE(v["worst_distortion"].get<double>(), 0.0) << name;  // 0 on an exact mirror mesh
+    EXPECT_LT(v["worst_distortion"].get<double>(), 0.05) << name;
   }
   // A method that changes the basis gets its own preparation (not the shared basis of
   // the others); one that changes the clean-up is refused, for that method only.
