@@ -342,7 +342,7 @@ struct SymmetryResult {
   // involution_rate x clamp(1.5 - distortion x D / eps, 0, 1)
   //   x clamp((orientation_reversal - 0.5) / 0.4, 0, 1)
   //   x clamp(2 - worst_distortion x D / eps, 0, 1) (verify_worst_sources), in [0, 1];
-  // below DetectOptions::min_confidence (0.5): do not trust the map.
+  // below DetectOptions::min_confidence (0.7): do not trust the map.
   double confidence = 0;
   bool reliable = false;
   std::vector<std::string> repairs;  // what CleanMesh did
