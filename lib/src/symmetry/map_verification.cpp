@@ -116,8 +116,20 @@ double OrientationReversal(const Eigen::MatrixXi& F, const std::vector<int>& T) 
   return OrientationReversalOn(F, T, nullptr);
 }
 
-double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D) {
+namespace {
+
+struct SourceDistortions {
+  double mean = 1.0;   // over the source pairs with finite distances (1 if none)
+  double worst = 0.0;  // 90th percentile of the sources' own means (0 below 2 sources)
+};
+
+// One pass over the source pairs (s < t): |d(s, T t) - d(T s, t)| goes into the mean and
+// into both sources' own means (each source's terms arrive in increasing t).
+SourceDistortions MeasureSourceDistortions(const AgdResult& agd, const std::vector<int>& image,
+                                           double D) {
   const int m = static_cast<int>(agd.sources.size());
+  std::vector<double> own_sum(static_cast<size_t>(m), 0.0);
+  std::vector<int> own_count(static_cast<size_t>(m), 0);
   double sum = 0;
   long long count = 0;
   for (int s = 0; s < m; ++s)
@@ -125,32 +137,35 @@ double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, dou
       const double a = agd.source_distances(image[t], s);
       const double b = agd.source_distances(image[s], t);
       if (!std::isfinite(a) || !std::isfinite(b)) continue;
-      sum += std::abs(a - b);
+      const double e = std::abs(a - b);
+      sum += e;
       ++count;
+      own_sum[static_cast<size_t>(s)] += e;
+      own_sum[static_cast<size_t>(t)] += e;
+      ++own_count[static_cast<size_t>(s)];
+      ++own_count[static_cast<size_t>(t)];
     }
-  return count ? sum / count / D : 1.0;
+  SourceDistortions out;
+  if (count) out.mean = sum / count / D;
+  if (m < 2) return out;
+  for (int s = 0; s < m; ++s) {
+    const size_t i = static_cast<size_t>(s);
+    own_sum[i] = own_count[i] ? own_sum[i] / own_count[i] / D : 1.0;
+  }
+  const auto at = own_sum.begin() + (9 * m) / 10;
+  std::nth_element(own_sum.begin(), at, own_sum.end());
+  out.worst = *at;
+  return out;
+}
+
+}  // namespace
+
+double SourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D) {
+  return MeasureSourceDistortions(agd, image, D).mean;
 }
 
 double WorstSourceDistortion(const AgdResult& agd, const std::vector<int>& image, double D) {
-  const int m = static_cast<int>(agd.sources.size());
-  if (m < 2) return 0.0;
-  std::vector<double> own(static_cast<size_t>(m), 0.0);
-  for (int s = 0; s < m; ++s) {
-    double sum = 0;
-    int count = 0;
-    for (int t = 0; t < m; ++t) {
-      if (t == s) continue;
-      const double a = agd.source_distances(image[t], s);
-      const double b = agd.source_distances(image[s], t);
-      if (!std::isfinite(a) || !std::isfinite(b)) continue;
-      sum += std::abs(a - b);
-      ++count;
-    }
-    own[static_cast<size_t>(s)] = count ? sum / count / D : 1.0;
-  }
-  const auto at = own.begin() + (9 * m) / 10;
-  std::nth_element(own.begin(), at, own.end());
-  return *at;
+  return MeasureSourceDistortions(agd, image, D).worst;
 }
 
 double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, double D) {
@@ -169,10 +184,9 @@ double SourceDisplacement(const AgdResult& agd, const std::vector<int>& image, d
 MapVerification VerifyMap(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const AgdResult& agd,
                           double D, const std::vector<int>& T, double min_confidence,
                           bool worst_sources) {
-  const std::vector<int> image = SourceImages(agd, T);
-  return Combine(SourceDistortion(agd, image, D), WorstSourceDistortion(agd, image, D),
-                 InvolutionRate(V, T, kEps), OrientationReversal(F, T), D, min_confidence,
-                 worst_sources);
+  const SourceDistortions d = MeasureSourceDistortions(agd, SourceImages(agd, T), D);
+  return Combine(d.mean, d.worst, InvolutionRate(V, T, kEps), OrientationReversal(F, T), D,
+                 min_confidence, worst_sources);
 }
 
 std::vector<int> SampleVertices(const Eigen::MatrixXi& F, const AgdResult& agd,
@@ -196,11 +210,10 @@ SampledVerification VerifyMapOnSample(const Eigen::MatrixXd& V, const Eigen::Mat
       throw Error("map", "unknown at sampled vertex " + std::to_string(v) + " or its image");
   long long mapped = 0;
   SampledVerification out;
-  const std::vector<int> image = SourceImages(agd, T);
+  const SourceDistortions d = MeasureSourceDistortions(agd, SourceImages(agd, T), D);
   out.estimate =
-      Combine(SourceDistortion(agd, image, D), WorstSourceDistortion(agd, image, D),
-              InvolutionRateOn(V, T, kEps, &vertices), OrientationReversalOn(F, T, &faces, &mapped),
-              D, min_confidence, worst_sources);
+      Combine(d.mean, d.worst, InvolutionRateOn(V, T, kEps, &vertices),
+              OrientationReversalOn(F, T, &faces, &mapped), D, min_confidence, worst_sources);
   out.faces_mapped = static_cast<int>(mapped);
   // Binomial bounds, three standard errors up (the variance floored at 1/n).
   auto upper = [](double p, double n) {
