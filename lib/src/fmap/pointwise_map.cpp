@@ -11,6 +11,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define PCOFM_CHUNK_MINIMA_AVX2 1
+#endif
 
 #include "pcofm/error.h"
 #include "pcofm/parallel.h"
@@ -55,6 +59,53 @@ inline double SquaredDistance(const double* a, const double* b, int d, double bo
     s += di * di;
   }
   return s;
+}
+
+// The brute force's scan: the minimum of each chunk of kChunk values of v (n floats; the
+// last chunk may be shorter), written to out[0 .. ceil(n / kChunk)). One pass over v
+// gives both the overall minimum and the chunks that can hold a survivor.
+constexpr Eigen::Index kChunk = 64;
+
+void ChunkMinimaPortable(const float* v, Eigen::Index n, float* out) {
+  for (Eigen::Index c = 0, j = 0; c < n; c += kChunk, ++j) {
+    const Eigen::Index end = std::min(n, c + kChunk);
+    float m = v[c];
+    for (Eigen::Index p = c + 1; p < end; ++p) m = v[p] < m ? v[p] : m;
+    out[j] = m;
+  }
+}
+
+#ifdef PCOFM_CHUNK_MINIMA_AVX2
+// The same minima with AVX2 (chosen at run time: the binaries stay x86-64 baseline).
+// Values are finite or +inf, so min's NaN rules never apply.
+__attribute__((target("avx2"))) void ChunkMinimaAvx2(const float* v, Eigen::Index n, float* out) {
+  Eigen::Index c = 0, j = 0;
+  for (; c + kChunk <= n; c += kChunk, ++j) {
+    __m256 m0 = _mm256_loadu_ps(v + c), m1 = _mm256_loadu_ps(v + c + 8);
+    for (Eigen::Index p = c + 16; p < c + kChunk; p += 16) {
+      m0 = _mm256_min_ps(m0, _mm256_loadu_ps(v + p));
+      m1 = _mm256_min_ps(m1, _mm256_loadu_ps(v + p + 8));
+    }
+    m0 = _mm256_min_ps(m0, m1);
+    __m128 h = _mm_min_ps(_mm256_castps256_ps128(m0), _mm256_extractf128_ps(m0, 1));
+    h = _mm_min_ps(h, _mm_movehl_ps(h, h));
+    h = _mm_min_ss(h, _mm_shuffle_ps(h, h, 1));
+    out[j] = _mm_cvtss_f32(h);
+  }
+  if (c < n) ChunkMinimaPortable(v + c, n - c, out + j);
+}
+
+bool HaveAvx2() {
+  static const bool have = __builtin_cpu_supports("avx2");
+  return have;
+}
+#endif
+
+void ChunkMinima(const float* v, Eigen::Index n, float* out) {
+#ifdef PCOFM_CHUNK_MINIMA_AVX2
+  if (HaveAvx2()) return ChunkMinimaAvx2(v, n, out);
+#endif
+  ChunkMinimaPortable(v, n, out);
 }
 
 // Threads for `queries` searches among `points` points of dimension `dim`: one per
@@ -198,6 +249,7 @@ class NearestSearch {
     const double inf = std::numeric_limits<double>::infinity();
     Eigen::MatrixXf D;
     Eigen::MatrixXf Qf;
+    Eigen::VectorXf chunk_min;
     for (Eigen::Index b = begin; b < end; b += kBlock) {
       const Eigen::Index rows = std::min(kBlock, end - b);
       Qf = queries.middleRows(b, rows).cast<float>().transpose();
@@ -205,11 +257,13 @@ class NearestSearch {
       D.colwise() = sq_norms_f_;
       D.noalias() -= 2.0F * (points_f_ * Qf);
       const Eigen::Index n = D.rows();
+      chunk_min.resize((n + kChunk - 1) / kChunk);
       for (Eigen::Index q = 0; q < rows; ++q) {
         const double* qp = queries.row(b + q).data();
         const double qn = queries.row(b + q).norm();
-        const auto v = D.col(q);
-        const float lowest = v.minCoeff();
+        const float* v = D.col(q).data();
+        ChunkMinima(v, n, chunk_min.data());
+        const float lowest = chunk_min.minCoeff();
         const double margin =
             2.0 * (d_ + 4) * kUnitRoundoff * (max_norm_ * max_norm_ + 2.0 * max_norm_ * qn);
         // Rounded up: no value within the cut in exact arithmetic is lost.
@@ -217,13 +271,11 @@ class NearestSearch {
                                          std::numeric_limits<float>::infinity());
         Eigen::Index best = -1;
         double best_d2 = inf;
-        // Chunks whose (vectorised) minimum is above the cut hold no survivor.
-        constexpr Eigen::Index kChunk = 64;
-        for (Eigen::Index c = 0; c < n; c += kChunk) {
-          const Eigen::Index len = std::min(kChunk, n - c);
-          if (v.segment(c, len).minCoeff() > cut) continue;
-          for (Eigen::Index p = c; p < c + len; ++p) {
-            if (v(p) > cut) continue;
+        // Chunks whose minimum is above the cut hold no survivor.
+        for (Eigen::Index c = 0, j = 0; c < n; c += kChunk, ++j) {
+          if (chunk_min(j) > cut) continue;
+          for (Eigen::Index p = c, stop = std::min(n, c + kChunk); p < stop; ++p) {
+            if (v[p] > cut) continue;
             const double d2 = SquaredDistance(qp, points_.row(p).data(), d_, inf);
             if (d2 < best_d2 || best < 0) {  // (an overflowing distance still gives a point)
               best_d2 = d2;
