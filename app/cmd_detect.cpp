@@ -107,13 +107,15 @@ options:
   --list-options     print every option with its default and exit
   --print-options    print the options that would be used, as JSON, and exit
   --format FMT       input format (off, obj, ply, stl) whatever the extension
-  --quiet            no progress on stderr (what clean-up repaired is still
-                     printed, one line each: "pcofm: MESH: repaired: ..."), and no
+  --quiet            no progress on stderr (what clean-up repaired and what the
+                     input lacked are still printed, one line each: "pcofm: MESH:
+                     repaired: ...", "pcofm: MESH: warning: ..."), and no
                      warning when a solve stops at its iteration or time limit
 
 exit status: 0 symmetry found; 3 no reliable symmetry found (confidence below
-min_confidence, 0.5 unless --set min_confidence=X; the outputs are still written, but do not trust the map); 1 bad input or option
-(one line on stderr, no output written); 2 usage.
+min_confidence, 0.7 unless --set min_confidence=X; the outputs are still
+written, but do not trust the map); 1 bad input or option (one line on stderr,
+no output written); 2 usage.
 )";
 
 // C as .npy (by extension, case-insensitive) or as text rows.
@@ -207,6 +209,8 @@ OneResult DetectOne(const std::string& path, const LoadOptions& load, DetectOpti
   // What clean-up changed is printed even with --quiet: it is about the input.
   for (const std::string& r : result.repairs)
     std::fprintf(stderr, "pcofm: %s: repaired: %s\n", path.c_str(), r.c_str());
+  for (const std::string& w : result.warnings)
+    std::fprintf(stderr, "pcofm: %s: warning: %s\n", path.c_str(), w.c_str());
 
   ReportInput input{path, mesh.num_vertices(), mesh.num_faces()};
   std::vector<std::string> written;

@@ -200,6 +200,74 @@ TEST(DetectSymmetry, BentHumanoidAbove95Percent) {
   EXPECT_GT(FractionCorrect(f, r.vertex_map, 0.03), 0.95);
 }
 
+// A flat sheet: a figure with a head, two arms and two legs cut from a grid whose
+// triangulation is mirrored at x = 0, so the mesh is exactly symmetric under
+// (x, y) -> (-x, y). No SDF ray hits it: the pipeline warns, grows its regions without
+// the SDF bound, and must still find the mirror. (Until December 2026 the SDF's error
+// stopped the run.)
+TEST(DetectSymmetry, FlatSheetWithoutSdfFindsItsMirror) {
+  auto capsule = [](double x, double y, double ax, double ay, double bx, double by, double r) {
+    const Eigen::Vector2d p(x - ax, y - ay), d(bx - ax, by - ay);
+    const double t = std::clamp(p.dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (p - t * d).norm() < r;
+  };
+  auto inside = [&](double x, double y) {
+    return capsule(x, y, 0, -0.3, 0, 0.35, 0.2) || capsule(x, y, 0, 0.3, 0.7, 0.65, 0.08) ||
+           capsule(x, y, 0, 0.3, -0.7, 0.65, 0.08) || capsule(x, y, 0, -0.3, 0.4, -1.0, 0.1) ||
+           capsule(x, y, 0, -0.3, -0.4, -1.0, 0.1) || std::hypot(x, y - 0.65) < 0.15;
+  };
+  const int N = 50;
+  std::map<std::pair<int, int>, int> id;
+  std::vector<Eigen::RowVector3d> points;
+  for (int i = -N; i <= N; ++i)
+    for (int j = -N; j <= N; ++j) {
+      const double x = 0.85 * i / N, y = 1.15 * j / N;
+      if (!inside(x, y)) continue;
+      id[{i, j}] = static_cast<int>(points.size());
+      points.emplace_back(x, y, 0.0);
+    }
+  auto at = [&](int i, int j) {
+    const auto it = id.find({i, j});
+    return it == id.end() ? -1 : it->second;
+  };
+  std::vector<Eigen::RowVector3i> faces;
+  for (int i = -N; i < N; ++i)
+    for (int j = -N; j < N; ++j) {
+      const int a = at(i, j), b = at(i + 1, j), c = at(i, j + 1), d = at(i + 1, j + 1);
+      if (i < 0) {  // diagonal a-d on the left, b-c on the right: mirrored
+        if (a < 0 || d < 0) continue;
+        if (b >= 0) faces.emplace_back(a, b, d);
+        if (c >= 0) faces.emplace_back(a, d, c);
+      } else {
+        if (b < 0 || c < 0) continue;
+        if (a >= 0) faces.emplace_back(a, b, c);
+        if (d >= 0) faces.emplace_back(b, d, c);
+      }
+    }
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t v = 0; v < points.size(); ++v) m.V.row(static_cast<Eigen::Index>(v)) = points[v];
+  m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) m.F.row(static_cast<Eigen::Index>(f)) = faces[f];
+
+  const DetectOptions o = SmallOptions();
+  const PreparedShape shape = PrepareShape(m, o);
+  EXPECT_FALSE(shape.sdf_defined);
+  EXPECT_EQ(shape.sdf.size(), m.num_vertices());
+  EXPECT_EQ(shape.sdf.maxCoeff(), 0.0);
+  const SymmetryResult r = DetectSymmetry(m, o);
+  ASSERT_EQ(r.warnings.size(), 1U);
+  EXPECT_NE(r.warnings[0].find("sdf"), std::string::npos);
+  ASSERT_EQ(r.vertex_map.size(), points.size());
+  int good = 0;
+  for (const auto& [ij, v] : id)
+    if (r.vertex_map[v] == at(-ij.first, ij.second) ||
+        (m.V.row(r.vertex_map[v]) - m.V.row(at(-ij.first, ij.second))).norm() < 0.06)
+      ++good;  // within 3% of the height
+  EXPECT_GT(static_cast<double>(good) / m.num_vertices(), 0.95);
+  EXPECT_TRUE(r.reliable);
+}
+
 // solve_k: C1 and C2 on the leading block of Eq. 6, then ZoomOut to the basis size.
 // The solves are that size, converged, and the map is as right as the full solve's.
 TEST(DetectSymmetry, SolvesOnTheLeadingBlockWithSolveK) {

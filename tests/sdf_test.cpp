@@ -158,6 +158,24 @@ TEST(ShapeDiameterFunction, ThreadCountDoesNotMatter) {
   EXPECT_EQ(a, b);
 }
 
+// A flat sheet has no thickness: no ray hits it. By default that is an error; with
+// zero_without_hits (what DetectSymmetry asks for) the SDF is zero, in both modes.
+TEST(ShapeDiameterFunction, FlatSheetHasNoHits) {
+  const Mesh m = testing::PlanarGrid(30);
+  EXPECT_THROW(ShapeDiameterFunction(m.V, m.F), Error);
+  SdfOptions o;
+  o.zero_without_hits = true;
+  for (int samples : {0, 200}) {
+    o.max_samples = samples;
+    const Eigen::VectorXd s = ShapeDiameterFunction(m.V, m.F, o);
+    ASSERT_EQ(s.size(), m.num_vertices());
+    EXPECT_EQ(s.cwiseAbs().maxCoeff(), 0.0) << "max_samples " << samples;
+  }
+  // A closed surface is unaffected by the flag.
+  const Mesh sphere = MakeIcosphere(2);
+  EXPECT_EQ(ShapeDiameterFunction(sphere.V, sphere.F, o).maxCoeff(), 1.0);
+}
+
 TEST(ShapeDiameterFunction, RejectsBadOptionsAndMeshes) {
   const Mesh m = MakeIcosphere(1);
   SdfOptions o;

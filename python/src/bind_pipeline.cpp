@@ -231,6 +231,13 @@ void BindPipeline(py::module_& m) {
           "max_symmetries > 1: the distinct reflections found, most confident first, as "
           "dicts (source, vertex_map, functional_map, pairs, confidence, reliable, "
           "involution_rate, distortion, orientation_reversal); [] otherwise.")
+      .def_property_readonly(
+          "repairs", [](const Result& r) { return r.result.repairs; },
+          "what the clean-up repaired in the input, one line each")
+      .def_property_readonly(
+          "warnings", [](const Result& r) { return r.result.warnings; },
+          "what the input lacked that a stage needed, and what ran instead (e.g. no SDF ray "
+          "hit a flat sheet), one line each")
       .def_property_readonly("max_geodesic_distance",
                              [](const Result& r) { return r.result.max_geodesic_distance; })
       .def_property_readonly("timings",

@@ -130,3 +130,30 @@ def test_several_symmetries_of_a_table():
     assert result.report["symmetries"][1]["source"] == found[1]["source"]
     # One answer by default: no list.
     assert pcofm.detect_symmetry(V, F).symmetries == []
+
+
+def test_a_flat_sheet_warns_and_still_finds_its_mirror():
+    """No SDF ray hits a flat sheet: the result says so in `warnings` (and the
+    report in mesh.warnings), and the map is still the mirror x -> -x. The sheet:
+    an ellipse with a notch at the top (so no mirror in y), cut from a grid whose
+    triangulation is mirrored at x = 0."""
+    n = 40
+    ij = [(i, j) for i in range(-n, n + 1) for j in range(-n // 2, n // 2 + 1)
+          if (i / n) ** 2 + (2 * j / n) ** 2 < 1.0 and not (abs(i) < n // 3 and j > n // 4)]
+    index = {p: k for k, p in enumerate(ij)}
+    V = np.array([[i / n, j / n, 0.0] for i, j in ij])
+    F = []
+    for (i, j), a in index.items():
+        b, c, d = index.get((i + 1, j)), index.get((i, j + 1)), index.get((i + 1, j + 1))
+        if i < 0 and d is not None:  # diagonal a-d left of x = 0, b-c right of it
+            F += [(a, b, d)] if b is not None else []
+            F += [(a, d, c)] if c is not None else []
+        elif i >= 0 and b is not None and c is not None:
+            F += [(a, b, c)] + ([(b, d, c)] if d is not None else [])
+    result = pcofm.detect_symmetry(V, np.array(F), options=SMALL)
+    assert len(result.warnings) == 1 and "sdf" in result.warnings[0]
+    assert result.report["mesh"]["warnings"] == result.warnings
+    assert result.repairs == []
+    mirror = np.array([index[(-i, j)] for i, j in ij])
+    assert np.mean(np.linalg.norm(V[result.vertex_map] - V[mirror], axis=1) < 0.06) > 0.95
+    assert result.reliable

@@ -249,11 +249,13 @@ InitialConstraints SymmetryDetector::BuildConstraints(const SymmetricPairs& P) c
   c.pairs = P.pairs;
   c.stationary = P.stationary;
   const double eps_sdf = shared_->eps_sdf;
+  RegionGrowingOptions growing = o.regions;
+  if (!ctx.sdf_defined) growing.use_sdf = false;  // no thickness to stop at
   for (const auto& [a, b] : c.pairs)
-    c.regions.push_back(GrowRegionPair(a, b, field(a), field(b), ctx.sdf, eps_sdf, D, o.regions));
+    c.regions.push_back(GrowRegionPair(a, b, field(a), field(b), ctx.sdf, eps_sdf, D, growing));
   for (int v : c.stationary) {
     const Eigen::VectorXd d = field(v);
-    c.regions.push_back(GrowRegionPair(v, v, d, d, ctx.sdf, eps_sdf, D, o.regions));
+    c.regions.push_back(GrowRegionPair(v, v, d, d, ctx.sdf, eps_sdf, D, growing));
   }
   c.columns = RegionalConstraints(ctx.basis, c.regions, o.num_strips);
   return c;

@@ -106,7 +106,12 @@ PreparedShape PrepareShape(const Mesh& mesh, const DetectOptions& o) {
         }}},
       {{"agd", [&] { ctx.agd = AverageGeodesicDistance(ctx.V, ctx.F, o.agd); }},
        {"heat_factorization", [&] { ctx.heat = std::make_unique<HeatGeodesics>(ctx.V, ctx.F); }},
-       {"sdf", [&] { ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, o.sdf); }}}};
+       {"sdf", [&] {
+          SdfOptions sdf = o.sdf;
+          sdf.zero_without_hits = true;  // a flat sheet: regions without the SDF bound
+          ctx.sdf = ShapeDiameterFunction(ctx.V, ctx.F, sdf);
+          ctx.sdf_defined = ctx.sdf.maxCoeff() > 0;
+        }}}};
   std::vector<StageTime> times[2];
   std::exception_ptr errors[2];
   ParallelFor(
@@ -196,6 +201,10 @@ SymmetryResult DetectFromPairs(const SymmetryDetector& d, SymmetricPairs P1,
   StageClock clock(&result.timings, &o.progress);
   const auto t_total = Clock::now();
   result.repairs = ctx.cleaned.repairs;
+  if (!ctx.sdf_defined)
+    result.warnings.push_back(
+        "sdf: no ray hit the surface (a flat or open sheet); the regions grow without the SDF "
+        "bound");
   result.num_vertices = static_cast<int>(ctx.V.rows());
   result.num_faces = static_cast<int>(ctx.F.rows());
   result.basis_method = ctx.basis.coarse_size > 0 ? "coarse-to-fine" : "exact";

@@ -56,6 +56,7 @@ std::string SymmetryReportJson(const SymmetryResult& r, const DetectOptions& opt
   j["mesh"] = {{"vertices", r.num_vertices},
                {"faces", r.num_faces},
                {"repairs", r.repairs},
+               {"warnings", r.warnings},
                {"separate_vertices", r.separate_vertices},
                {"separate_clusters", r.separate_clusters},
                {"max_geodesic_distance", r.max_geodesic_distance}};

@@ -38,6 +38,10 @@ struct SdfOptions {
   bool postprocess = true;        // every-face mode: CGAL's bilateral smoothing
   int max_samples = 2000;         // faces that cast rays; 0 = every face (CGAL's sdf_values)
   int smoothing_iterations = 10;  // sampled mode: rounds of neighbour averaging
+  // No ray hits the surface (a flat sheet, or an open one that faces nothing): return
+  // zeros instead of throwing. Not a declared option: DetectSymmetry sets it, and then
+  // grows its regions without the SDF bound (PreparedShape::sdf_defined).
+  bool zero_without_hits = false;
 };
 
 template <class Fields>  // pcofm/option_fields.h
@@ -51,9 +55,11 @@ void DeclareFields(Fields& f, SdfOptions& o) {
         "sampled mode: rounds of neighbour averaging", Bounds::AtLeast(0));
 }
 
-// V: #V x 3, F: #F x 3. Returns #V values in [0, 1], maximum 1.
+// V: #V x 3, F: #F x 3. Returns #V values in [0, 1], maximum 1 (all 0 if no ray hits
+// and zero_without_hits).
 // \throw pcofm::Error("num_rays" / "cone_angle" / "max_samples" / ..., problem) for bad
-// options, ("F", problem) for a mesh CGAL cannot take, ("sdf", problem) if no ray hits.
+// options, ("F", problem) for a mesh CGAL cannot take, ("sdf", problem) if no ray hits
+// (unless zero_without_hits).
 Eigen::VectorXd ShapeDiameterFunction(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                                       const SdfOptions& options = {});
 

@@ -346,6 +346,9 @@ struct SymmetryResult {
   double confidence = 0;
   bool reliable = false;
   std::vector<std::string> repairs;  // what CleanMesh did
+  // What the input lacked that a stage needed, and what ran instead (e.g. no SDF ray
+  // hit a flat sheet); one line each, as `pcofm detect` prints them.
+  std::vector<std::string> warnings;
   // Dropped vertices (other components, isolated vertices) given a mirror by
   // MapSeparateParts, and in how many clusters; 0 when disabled or none.
   int separate_vertices = 0, separate_clusters = 0;
@@ -399,7 +402,10 @@ struct PreparedShape {
   Eigenbasis basis;
   Eigen::MatrixXd hks, wks;  // #V x 10, #V x 100
   AgdResult agd;
-  Eigen::VectorXd sdf;               // #V, in [0, 1]
+  Eigen::VectorXd sdf;  // #V, in [0, 1]
+  // false: no SDF ray hit the surface (a flat or open sheet); sdf is then 0, and the
+  // regions of step 1.3 grow to their geodesic limit without the SDF bound.
+  bool sdf_defined = true;
   double max_geodesic_distance = 0;  // unit-area units
   std::unique_ptr<HeatGeodesics> heat;
   std::vector<StageTime> timings;
