@@ -268,6 +268,47 @@ TEST(DetectSymmetry, FlatSheetWithoutSdfFindsItsMirror) {
   EXPECT_TRUE(r.reliable);
 }
 
+// A torus with a bump on its outer equator at angle 0: two mirrors (y -> -y through the
+// bump, z -> -z through the equator) and the half-turn about the x axis, their product,
+// which keeps orientation. Its invariant set is the bump alone, so the sign-pattern
+// starts are all there is, and the half-turn's starts score as well as the mirrors'. The
+// rotations must not use up candidate_starts: with them counted (the limit at 4, the
+// behaviour before December 25) no mirror is among the starts that run.
+TEST(DetectSymmetry, RotationsDoNotCrowdOutTheMirrorsOfATorus) {
+  const int nu = 60, nv = 20;
+  Mesh m;
+  m.V.resize(nu * nv, 3);
+  m.F.resize(2 * nu * nv, 3);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+      const double a = std::atan2(std::sin(u), std::cos(u));
+      const double r = 0.35 * (1 + 0.25 * std::exp(-a * a / 0.1) * std::max(0.0, std::cos(v)));
+      m.V.row(i * nv + j) << (1 + r * std::cos(v)) * std::cos(u),
+          (1 + r * std::cos(v)) * std::sin(u), r * std::sin(v);
+      const int p = i * nv + j, q = ((i + 1) % nu) * nv + j, w = ((i + 1) % nu) * nv + (j + 1) % nv,
+                x = i * nv + (j + 1) % nv;
+      m.F.row(2 * p) << p, q, w;
+      m.F.row(2 * p + 1) << p, w, x;
+    }
+  DetectOptions o = SmallOptions();
+  const PreparedShape shape = PrepareShape(m, o);
+  const SymmetryResult r = DetectSymmetry(shape, o);
+  EXPECT_TRUE(r.reliable);
+  EXPECT_GT(r.orientation_reversal, 0.9);
+  double best = 0;  // the fraction of vertices on their image under either mirror
+  for (const Eigen::RowVector3d& flip :
+       {Eigen::RowVector3d(1, -1, 1), Eigen::RowVector3d(1, 1, -1)}) {
+    int good = 0;
+    for (int v = 0; v < m.num_vertices(); ++v)
+      if ((m.V.row(r.vertex_map[v]) - m.V.row(v).cwiseProduct(flip)).norm() < 0.1) ++good;
+    best = std::max(best, static_cast<double>(good) / m.num_vertices());
+  }
+  EXPECT_GT(best, 0.9);
+  o.candidate_starts_limit = o.candidate_starts;
+  EXPECT_LT(DetectSymmetry(shape, o).confidence, o.min_confidence);
+}
+
 // solve_k: C1 and C2 on the leading block of Eq. 6, then ZoomOut to the basis size.
 // The solves are that size, converged, and the map is as right as the full solve's.
 TEST(DetectSymmetry, SolvesOnTheLeadingBlockWithSolveK) {
@@ -450,6 +491,7 @@ TEST(DetectSymmetry, CandidateStartsAddSignPatternCandidates) {
   DetectOptions few = SmallOptions();
   few.max_symmetries = 2;
   few.candidate_starts = 1;
+  few.candidate_starts_limit = 0;  // every start counts, rotations too (the torus test)
   DetectOptions more = few;
   more.candidate_starts = 2;
   DetectOptions none = few;

@@ -481,9 +481,24 @@ SymmetryResult WithOtherCandidates(const SymmetryDetector& d0, SymmetryResult ch
     run({hypotheses[i]}, nullptr, prune_below(), "pairs:" + std::to_string(i));
   }
   if (o.use_fallback && !done()) {
-    const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(o.candidate_starts, nullptr);
-    for (size_t i = skip_start_0 ? 1 : 0; i < starts.size() && !done(); ++i) {
+    // Until a reliable map is found, a start whose map keeps orientation (a rotation, in
+    // the full check or in the sampled estimate of a pruned candidate) does not count
+    // towards candidate_starts. Once one is, the usual candidates only: a body has a
+    // second near-isometric reflection (front to back) that can verify as well as the
+    // mirror, and a longer search would let it replace a reliable answer.
+    auto reliable_found = [&] {
+      for (size_t i = 0; i < found.size(); ++i)
+        if (competes(i) && found[i].confidence >= o.min_confidence) return true;
+      return false;
+    };
+    const int limit = std::max(o.candidate_starts, o.candidate_starts_limit);
+    const std::vector<Eigen::MatrixXd> starts = d.FallbackStarts(limit, nullptr);
+    int counted = skip_start_0 ? 1 : 0;
+    for (size_t i = skip_start_0 ? 1 : 0;
+         i < starts.size() && counted < o.candidate_starts && !done(); ++i) {
+      const bool exempt = !reliable_found();
       run({}, &starts[i], prune_below(), "fallback:" + std::to_string(i));
+      if (!exempt || found.back().orientation_reversal >= 0.5) ++counted;
     }
   }
   std::vector<size_t> order(found.size());

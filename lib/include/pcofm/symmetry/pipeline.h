@@ -169,6 +169,12 @@ struct DetectOptions {
   // reflection need not be among the two best-scored (docs/pipeline.md, "Another
   // triangulation").
   int candidate_starts = 4;
+  // Until a reliable map is found, a start whose map keeps orientation (a rotation,
+  // which the sources' distortion scores as well as a mirror: the half-turns of a torus
+  // or of a vase) does not count towards candidate_starts; at most this many starts are
+  // tried in all. (Not after a reliable map: docs/pipeline.md, "Rotations among the
+  // starts".)
+  int candidate_starts_limit = 16;
   // Candidates compete (beyond the paper): a map whose confidence is below this runs
   // the candidates of max_symmetries = 2 as well, in their order, until one reaches
   // this confidence, and the most confident map is returned (SymmetryResult::winner;
@@ -270,6 +276,10 @@ void DeclareFields(Fields& f, DetectOptions& o) {
          "skip the full map of a candidate whose sampled confidence bound cannot win");
   f.Int("candidate_starts", &o.candidate_starts,
         "sign-pattern starts among the competing candidates", Bounds::Between(0, 16));
+  f.Int("candidate_starts_limit", &o.candidate_starts_limit,
+        "sign-pattern starts tried in all: those whose map keeps orientation do not count "
+        "towards candidate_starts",
+        Bounds::Between(0, 64));
   f.Int("max_symmetries", &o.max_symmetries,
         "distinct reflections returned, most confident first (1: one answer)",
         Bounds::Between(1, 16));
