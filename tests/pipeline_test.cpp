@@ -272,8 +272,8 @@ TEST(DetectSymmetry, FlatSheetWithoutSdfFindsItsMirror) {
 // bump, z -> -z through the equator) and the half-turn about the x axis, their product,
 // which keeps orientation. Its invariant set is the bump alone, so the sign-pattern
 // starts are all there is, and the half-turn's starts score as well as the mirrors'. The
-// rotations must not use up candidate_starts: with them counted (the limit at 4, the
-// behaviour before December 25) no mirror is among the starts that run.
+// rotations must not use up candidate_starts: with candidate_starts_limit = 16 the mirror
+// is found; with them counted (the default, 0) no mirror is among the starts that run.
 TEST(DetectSymmetry, RotationsDoNotCrowdOutTheMirrorsOfATorus) {
   const int nu = 60, nv = 20;
   Mesh m;
@@ -292,6 +292,7 @@ TEST(DetectSymmetry, RotationsDoNotCrowdOutTheMirrorsOfATorus) {
       m.F.row(2 * p + 1) << p, w, x;
     }
   DetectOptions o = SmallOptions();
+  o.candidate_starts_limit = 16;
   const PreparedShape shape = PrepareShape(m, o);
   const SymmetryResult r = DetectSymmetry(shape, o);
   EXPECT_TRUE(r.reliable);
@@ -305,7 +306,7 @@ TEST(DetectSymmetry, RotationsDoNotCrowdOutTheMirrorsOfATorus) {
     best = std::max(best, static_cast<double>(good) / m.num_vertices());
   }
   EXPECT_GT(best, 0.9);
-  o.candidate_starts_limit = o.candidate_starts;
+  o.candidate_starts_limit = 0;
   EXPECT_LT(DetectSymmetry(shape, o).confidence, o.min_confidence);
 }
 
@@ -491,7 +492,6 @@ TEST(DetectSymmetry, CandidateStartsAddSignPatternCandidates) {
   DetectOptions few = SmallOptions();
   few.max_symmetries = 2;
   few.candidate_starts = 1;
-  few.candidate_starts_limit = 0;  // every start counts, rotations too (the torus test)
   DetectOptions more = few;
   more.candidate_starts = 2;
   DetectOptions none = few;

@@ -169,12 +169,13 @@ struct DetectOptions {
   // reflection need not be among the two best-scored (docs/pipeline.md, "Another
   // triangulation").
   int candidate_starts = 4;
-  // Until a reliable map is found, a start whose map keeps orientation (a rotation,
-  // which the sources' distortion scores as well as a mirror: the half-turns of a torus
-  // or of a vase) does not count towards candidate_starts; at most this many starts are
-  // tried in all. (Not after a reliable map: docs/pipeline.md, "Rotations among the
-  // starts".)
-  int candidate_starts_limit = 16;
+  // Above candidate_starts (off by default): until a reliable map is found, a start whose
+  // map keeps orientation (a rotation, which the sources' distortion scores as well as a
+  // mirror: the half-turns of a torus or of a vase) does not count towards
+  // candidate_starts, and up to this many starts are tried in all. Off because on bodies
+  // the longer search also finds the front-to-back reflection, which can verify well
+  // enough to be a confident wrong answer (docs/pipeline.md, "Rotations among the starts").
+  int candidate_starts_limit = 0;
   // Candidates compete (beyond the paper): a map whose confidence is below this runs
   // the candidates of max_symmetries = 2 as well, in their order, until one reaches
   // this confidence, and the most confident map is returned (SymmetryResult::winner;
@@ -277,8 +278,8 @@ void DeclareFields(Fields& f, DetectOptions& o) {
   f.Int("candidate_starts", &o.candidate_starts,
         "sign-pattern starts among the competing candidates", Bounds::Between(0, 16));
   f.Int("candidate_starts_limit", &o.candidate_starts_limit,
-        "sign-pattern starts tried in all: those whose map keeps orientation do not count "
-        "towards candidate_starts",
+        "sign-pattern starts tried in all, above candidate_starts (0: off): until a reliable "
+        "map is found, those whose map keeps orientation do not count",
         Bounds::Between(0, 64));
   f.Int("max_symmetries", &o.max_symmetries,
         "distinct reflections returned, most confident first (1: one answer)",
