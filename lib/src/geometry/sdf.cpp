@@ -52,8 +52,8 @@ Eigen::VectorXd AllFaces(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Mes
   std::vector<Mesh::Face_index> faces(mesh.faces().begin(), mesh.faces().end());
   const int nf = static_cast<int>(faces.size());
   CastRays(calc, faces, options, sdf);
-  // No hit at all (a flat sheet): nothing to fill the faces from. (CGAL's
-  // postprocessing would return arbitrary values.)
+  // No hit at all (a flat sheet): nothing to fill the faces from (CGAL's postprocessing
+  // would return arbitrary values); ShapeDiameterFunction decides.
   if (std::none_of(faces.begin(), faces.end(), [&](Mesh::Face_index f) { return sdf[f] >= 0; }))
     return Eigen::VectorXd::Zero(V.rows());
   std::vector<double> face_value(static_cast<size_t>(nf));
@@ -141,10 +141,7 @@ Eigen::VectorXd Sampled(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Mesh
   std::vector<int> seeds;
   for (Eigen::Index v = 0; v < n; ++v)
     if (seed_count(v) > 0) seeds.push_back(static_cast<int>(v));
-  if (seeds.empty()) {
-    if (options.zero_without_hits) return Eigen::VectorXd::Zero(n);
-    throw Error("sdf", "no ray hit the surface (is the mesh closed?)");
-  }
+  if (seeds.empty()) return Eigen::VectorXd::Zero(n);  // no hit: ShapeDiameterFunction decides
 
   // Nearest seed along edges: Dijkstra from every seed, carrying its value.
   const auto g = internal::BuildEdgeGraph(V, F);
